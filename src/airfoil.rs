@@ -3,26 +3,54 @@
 use crate::aircraft::{Aircraft, AirfoilData};
 use crate::tables::{Uniform1, UniformGrid2};
 use std::f64::consts::PI;
+/// Four sections at once (the rotor's SIMD lanes).
+type V = wide::f64x4;
 
 /// Lift and drag coefficients of a blade section against angle of attack (rad) and Mach number.
 #[derive(Debug, Clone)]
 pub enum Airfoil {
-    /// Tables in angle of attack and Mach (|α| ≤ 32°), and a Mach-independent full-circle table
-    /// beyond, which covers reverse flow (MODEL.md §4).
-    Tables { grid: UniformGrid2, cl_full: Uniform1, cd_full: Uniform1, bounded_deg: f64, cd_increment: f64 },
+    /// One grid in Mach and angle of attack over the full circle (−180° … 180°): the
+    /// Mach-dependent tables where they are given (|α| ≤ 32° for the SC1095), the Mach-independent
+    /// full-circle table (reverse flow) beyond, on the same angle nodes (MODEL.md §4).
+    Tables { grid: UniformGrid2, cd_increment: f64 },
     /// `Cl = a α` saturated at ±cl_max, `Cd = d0 + d1 α + d2 α²`; beyond stall a flat plate
     /// (`Cl = sin 2α`, `Cd = 2 sin² α`) so that reverse flow stays bounded.
     Linear { a: f64, cl_max: f64, d0: f64, d1: f64, d2: f64 },
 }
 
 impl Airfoil {
-    /// The tabulated airfoil of the aircraft file (`airfoil` block; SC1095 from GenHel for the UH-60A).
+    /// The tabulated airfoil of the aircraft file (`airfoil` block; SC1095 from GenHel for the
+    /// UH-60A). The bounded tables and the full-circle table are merged into one grid over
+    /// the full circle with the bounded tables' angle step: at its nodes it holds the bounded
+    /// tables' values where |α| ≤ their limit and the full-circle table's values beyond (for
+    /// the UH-60A file both tables have 2° nodes on the same lattice, so every value is a table
+    /// value). One branch-free bilinear lookup then serves every angle; between the last bounded
+    /// node (32°) and the next full-circle node (34°) the coefficients are interpolated between
+    /// the two tables instead of jumping from one to the other.
     pub fn from_tables(t: &AirfoilData) -> Result<Airfoil, String> {
+        let aoa = &t.aoa_deg;
+        if aoa.len() < 2 { return Err("airfoil table needs two angles or more".into()); }
+        let step = aoa[1] - aoa[0];
+        let n = (360.0 / step).round() as usize;
+        if !(step > 0.0) || n < 2 || ((n as f64) * step - 360.0).abs() > 1e-9 * 360.0 {
+            return Err(format!("airfoil angle step {step}° does not divide the full circle"));
+        }
+        let bounded = aoa[aoa.len() - 1].min(-aoa[0]);
+        let cl_full = Uniform1::new(&t.full_range_aoa_deg, &t.full_range_cl)?;
+        let cd_full = Uniform1::new(&t.full_range_aoa_deg, &t.full_range_cd)?;
+        let deg: Vec<f64> = (0..=n).map(|j| -180.0 + j as f64 * step).collect();
+        let merged = |table: &[Vec<f64>], full: &Uniform1| -> Vec<Vec<f64>> {
+            table.iter().map(|row| deg.iter().map(|&d| {
+                if d.abs() <= bounded + 1e-9 {
+                    let k = ((d - aoa[0]) / step).round() as usize;
+                    row[k.min(row.len() - 1)]
+                } else {
+                    full.eval(d)
+                }
+            }).collect()).collect()
+        };
         Ok(Airfoil::Tables {
-            grid: UniformGrid2::new(&t.mach, &t.aoa_deg, &t.cl, &t.cd)?,
-            cl_full: Uniform1::new(&t.full_range_aoa_deg, &t.full_range_cl)?,
-            cd_full: Uniform1::new(&t.full_range_aoa_deg, &t.full_range_cd)?,
-            bounded_deg: t.aoa_deg[t.aoa_deg.len() - 1].min(-t.aoa_deg[0]),
+            grid: UniformGrid2::new(&t.mach, &deg, &merged(&t.cl, &cl_full), &merged(&t.cd, &cd_full))?,
             cd_increment: t.cd_increment,
         })
     }
@@ -37,24 +65,28 @@ impl Airfoil {
     #[inline]
     pub fn coefficients(&self, alpha: f64, mach: f64) -> (f64, f64) {
         match self {
-            Airfoil::Tables { grid, cl_full, cd_full, bounded_deg, cd_increment } =>
-                Self::tables_coefficients(grid, cl_full, cd_full, *bounded_deg, *cd_increment, alpha, mach),
+            Airfoil::Tables { grid, cd_increment } => Self::tables_coefficients(grid, *cd_increment, wrap_pi(alpha), mach),
             Airfoil::Linear { a, cl_max, d0, d1, d2 } => Self::linear_coefficients(*a, *cl_max, *d0, *d1, *d2, alpha),
         }
     }
 
-    /// [`Airfoil::coefficients`] of the tabulated airfoil (for loops that hoist the `match`).
+    /// [`Airfoil::coefficients`] of the tabulated airfoil, for `alpha` already in [−π, π].
     #[inline(always)]
-    pub fn tables_coefficients(grid: &UniformGrid2, cl_full: &Uniform1, cd_full: &Uniform1, bounded_deg: f64, cd_increment: f64,
-                               alpha: f64, mach: f64) -> (f64, f64) {
-        let alpha = wrap_pi(alpha);
-        let deg = alpha * (180.0 / PI);
-        if deg.abs() <= bounded_deg {
-            let (cl, cd) = grid.eval(mach, deg);
-            (cl, cd + cd_increment)
-        } else {
-            (cl_full.eval(deg), cd_full.eval(deg) + cd_increment)
-        }
+    pub fn tables_coefficients(grid: &UniformGrid2, cd_increment: f64, alpha: f64, mach: f64) -> (f64, f64) {
+        let (cl, cd) = grid.eval(mach, alpha * (180.0 / PI));
+        (cl, cd + cd_increment)
+    }
+
+    /// [`Airfoil::coefficients`] of the tabulated airfoil for four sections at once, branch-free
+    /// (the rotor's element loop). `alpha` must lie within (−3π, 3π) (the blade pitch plus or
+    /// minus an inflow angle always does): one wrap by selects brings it into [−π, π], exactly
+    /// as [`wrap_pi`] does there.
+    #[inline(always)]
+    pub fn tables_lanes(grid: &UniformGrid2, cd_increment: f64, alpha: V, mach: V) -> (V, V) {
+        let a = alpha.simd_gt(PI).select(alpha - 2.0 * PI, alpha);
+        let a = a.simd_lt(-PI).select(a + 2.0 * PI, a);
+        let (cl, cd) = grid.eval_lanes(mach, a * (180.0 / PI));
+        (cl, cd + cd_increment)
     }
 
     /// [`Airfoil::coefficients`] of the linear airfoil (for loops that hoist the `match`).
@@ -69,6 +101,21 @@ impl Airfoil {
             // bounded by cl_max; drag at least the flat plate's 2 sin²α
             let cl = (cl_max * (2.0 * alpha).sin() / (2.0 * stall).sin()).clamp(-cl_max, cl_max);
             (cl, (d0 + d1 * stall + d2 * stall * stall).max(2.0 * alpha.sin().powi(2)))
+        }
+    }
+
+    /// [`Airfoil::linear_coefficients`] for four sections at once: the attached-flow polynomial
+    /// in lanes when every |α| is below stall (the usual case), the exact scalar model lane by
+    /// lane otherwise. Same values as the scalar function.
+    #[inline(always)]
+    pub fn linear_lanes(a: f64, cl_max: f64, d0: f64, d1: f64, d2: f64, alpha: V) -> (V, V) {
+        let stall = cl_max / a;
+        if alpha.abs().simd_le(stall).all() {
+            (alpha * a, d0 + d1 * alpha + d2 * alpha * alpha)
+        } else {
+            let (mut cl, mut cd) = ([0.0; 4], [0.0; 4]);
+            for (k, &x) in alpha.to_array().iter().enumerate() { (cl[k], cd[k]) = Self::linear_coefficients(a, cl_max, d0, d1, d2, x); }
+            (V::from_array(cl), V::from_array(cd))
         }
     }
 }
@@ -93,6 +140,23 @@ mod tests {
         let d = 4f64.to_radians();
         let slope = (af.coefficients(d, 0.3).0 - af.coefficients(-0.0, 0.3).0) / d;
         assert!(slope > 5.0 && slope < 7.5, "slope {slope}");
+    }
+    #[test]
+    fn merged_grid_holds_both_tables_at_their_nodes() {
+        let data = Aircraft::uh60a().airfoil;
+        let af = sc1095();
+        let inc = data.cd_increment;
+        for (i, &m) in data.mach.iter().enumerate() {
+            for (j, &d) in data.aoa_deg.iter().enumerate() {
+                let (cl, cd) = af.coefficients(d.to_radians(), m);
+                assert!((cl - data.cl[i][j]).abs() < 1e-12 && (cd - data.cd[i][j] - inc).abs() < 1e-12, "M {m} α {d}");
+            }
+            for (j, &d) in data.full_range_aoa_deg.iter().enumerate() {
+                if d.abs() <= 32.0 { continue; }
+                let (cl, cd) = af.coefficients(d.to_radians(), m);
+                assert!((cl - data.full_range_cl[j]).abs() < 1e-12 && (cd - data.full_range_cd[j] - inc).abs() < 1e-12, "M {m} α {d}");
+            }
+        }
     }
     #[test]
     fn reverse_flow_is_bounded() {

@@ -60,23 +60,38 @@ pub struct Rotor {
     /// ∫ m r² dr over the blade, kg m² (the rotor's rigid inertia per blade).
     pub i_rr: f64,
     pub airfoil: Airfoil,
-    elems: Vec<Element>,
-    stations: Vec<Station>,
+    nr: usize,
+    nw: usize,
+    /// The Nr × Nw blade elements, station by station, in chunks of [`LANES`] (the last one
+    /// padded with weightless copies).
+    chunks: Vec<ElementChunk>,
     pub dr: f64,
     /// Slope φ' at the tip (tip-path-plane angle = φ'(R) q) and at the root (δ3 coupling).
     pub dphi_tip: f64,
     pub dphi_root: f64,
 }
 
-#[derive(Debug, Clone, Copy)]
-/// One span segment: midpoint radius, mode shape and slope there, and the twist averaged over
-/// the segment (a kinked twist table sampled at midpoints would alias its kinks: loads would not
-/// converge as Nr grows).
-struct Element { r: f64, r_over_r: f64, phi: f64, dphi: f64, twist: f64 }
-#[derive(Debug, Clone, Copy)]
-struct Station { c: f64, s: f64, cp: f64, sp: f64 }
-/// The sums of the blade-element loop: aerodynamic force and moment, modal forces (unscaled),
-/// lift moments (sin, cos).
+/// How many blade elements the summation processes together. The loop is written lane by lane
+/// over fixed-size arrays without branches, so the compiler maps a chunk onto SIMD registers.
+pub const LANES: usize = 4;
+/// [`LANES`] values in one SIMD vector.
+type V = wide::f64x4;
+
+/// [`LANES`] blade elements (span segment × azimuth station): midpoint radius, mode shape and
+/// slope there, the twist averaged over the segment (a kinked twist table sampled at midpoints
+/// would alias its kinks: loads would not converge as Nr grows), the station's azimuth
+/// (cos ψ, sin ψ) and swashplate phase (cos, sin of ψ + phase), and a weight (1, or 0 for the
+/// padding of the last chunk).
+#[derive(Debug, Clone, Copy, Default)]
+struct ElementChunk { r: V, r_over_r: V, phi: V, dphi: V, twist: V, c: V, s: V, cp: V, sp: V, weight: V }
+
+/// One element's fixed data while the chunks are built.
+#[derive(Debug, Clone, Copy, Default)]
+struct ElementData { r: f64, r_over_r: f64, phi: f64, dphi: f64, twist: f64, c: f64, s: f64, cp: f64, sp: f64, weight: f64 }
+
+/// The sums of the blade-element loop (aerodynamic parts only): force and moment about the
+/// hub in the rotor frame, modal forces Σφ f_z (·1, ·cos ψ, ·sin ψ), lift moments Σ r f_z
+/// (·sin ψ, ·cos ψ).
 #[derive(Debug, Clone, Copy)]
 struct BladeSums { f_tot: Vector3<f64>, m_tot: Vector3<f64>, qm: [f64; 3], cs: f64, cc: f64 }
 
@@ -154,16 +169,32 @@ impl Rotor {
         let r0 = s.root_cutout;
         let r1 = s.tip_loss * s.radius;
         let dr = (r1 - r0) / s.nr as f64;
-        let elems = (0..s.nr)
+        let span: Vec<(f64, f64, f64, f64)> = (0..s.nr)
             .map(|n| {
                 let r = r0 + (n as f64 + 0.5) * dr;
-                Element { r, r_over_r: r / s.radius, phi: s.mode.phi(r), dphi: s.mode.dphi(r), twist: (s.twist)((r - 0.5 * dr) / s.radius, (r + 0.5 * dr) / s.radius) }
+                (r, s.mode.phi(r), s.mode.dphi(r), (s.twist)((r - 0.5 * dr) / s.radius, (r + 0.5 * dr) / s.radius))
             })
             .collect();
-        let stations = (0..s.nw)
-            .map(|j| {
-                let psi = 2.0 * PI * j as f64 / s.nw as f64;
-                Station { c: psi.cos(), s: psi.sin(), cp: (psi + s.swash_phase).cos(), sp: (psi + s.swash_phase).sin() }
+        let mut elements = Vec::with_capacity(s.nr * s.nw);
+        for j in 0..s.nw {
+            let psi = 2.0 * PI * j as f64 / s.nw as f64;
+            for &(r, phi, dphi, twist) in &span {
+                let (sn, cs) = psi.sin_cos();
+                let (sp, cp) = (psi + s.swash_phase).sin_cos();
+                elements.push(ElementData { r, r_over_r: r / s.radius, phi, dphi, twist, c: cs, s: sn, cp, sp, weight: 1.0 });
+            }
+        }
+        // pad the last chunk with weightless copies of the first element (finite values)
+        let pad = ElementData { weight: 0.0, ..elements[0] };
+        while elements.len() % LANES != 0 { elements.push(pad); }
+        let chunks = elements
+            .chunks_exact(LANES)
+            .map(|e| {
+                let lane = |f: fn(&ElementData) -> f64| V::from_array([f(&e[0]), f(&e[1]), f(&e[2]), f(&e[3])]);
+                ElementChunk {
+                    r: lane(|d| d.r), r_over_r: lane(|d| d.r_over_r), phi: lane(|d| d.phi), dphi: lane(|d| d.dphi), twist: lane(|d| d.twist),
+                    c: lane(|d| d.c), s: lane(|d| d.s), cp: lane(|d| d.cp), sp: lane(|d| d.sp), weight: lane(|d| d.weight),
+                }
             })
             .collect();
         let dphi_tip = s.mode.dphi(s.radius);
@@ -171,13 +202,13 @@ impl Rotor {
         Rotor {
             blades: s.blades, radius: s.radius, chord: s.chord, omega: s.omega, hub: s.hub, frame, det: s.det,
             tan_delta3: s.delta3.tan(), swash_phase: s.swash_phase, uniform_inflow: s.uniform_inflow,
-            damping_ratio: s.damping_ratio, i_rr: s.i_rr, airfoil: s.airfoil, elems, stations, dr,
+            damping_ratio: s.damping_ratio, i_rr: s.i_rr, airfoil: s.airfoil, nr: s.nr, nw: s.nw, chunks, dr,
             dphi_tip, dphi_root, mode: s.mode,
         }
     }
 
-    pub fn nr(&self) -> usize { self.elems.len() }
-    pub fn nw(&self) -> usize { self.stations.len() }
+    pub fn nr(&self) -> usize { self.nr }
+    pub fn nw(&self) -> usize { self.nw }
     /// Disc area, m².
     pub fn area(&self) -> f64 { PI * self.radius * self.radius }
     /// Tip speed ΩR, m/s.
@@ -201,92 +232,98 @@ impl Rotor {
     pub fn loads(&self, kin: &RotorKinematics, pitch: &PitchInput, q: &[f64], qd: &[f64], lam: &[f64]) -> RotorLoads {
         // the airfoil's `match` hoisted out of the element loop: one monomorphic loop per model
         let sums = match &self.airfoil {
-            Airfoil::Tables { grid, cl_full, cd_full, bounded_deg, cd_increment } => {
-                let (b, inc) = (*bounded_deg, *cd_increment);
-                self.blade_sums(kin, pitch, q, qd, lam, |alpha, mach| Airfoil::tables_coefficients(grid, cl_full, cd_full, b, inc, alpha, mach))
+            Airfoil::Tables { grid, cd_increment } => {
+                let inc = *cd_increment;
+                self.blade_sums(kin, pitch, q, qd, lam, |alpha, mach| Airfoil::tables_lanes(grid, inc, alpha, mach))
             }
             Airfoil::Linear { a, cl_max, d0, d1, d2 } => {
                 let (a, cl_max, d0, d1, d2) = (*a, *cl_max, *d0, *d1, *d2);
-                self.blade_sums(kin, pitch, q, qd, lam, |alpha, _| Airfoil::linear_coefficients(a, cl_max, d0, d1, d2, alpha))
+                self.blade_sums(kin, pitch, q, qd, lam, |alpha, _| Airfoil::linear_lanes(a, cl_max, d0, d1, d2, alpha))
             }
         };
         self.finish_loads(kin, q, qd, lam, sums)
     }
 
-    /// The blade-element summation over stations and elements with the section coefficients
-    /// `coeff(α, M)`.
+    /// The blade-element summation over all Nr × Nw elements with the section coefficients
+    /// `coeff(α, M)` of [`LANES`] elements at a time (MODEL.md §4; the equations in the module
+    /// doc). Per element: flap `w = φ q_j`, slope `β = φ' q_j`, rate `ẇ = φ q̇_j` with the
+    /// rotating-frame `q_j = q0 + q1c cos ψ + q1s sin ψ`; velocity `V_el`; `U_T`, `U_P`; α, M;
+    /// lift and drag; the element force `f = F_t e_t + F_n n` and its moment `ρ × f`. The
+    /// inertial modal forces of each station are added in closed form by the caller
+    /// ([`Rotor::finish_loads`]). Written without branches in the element loop, except the
+    /// rare exact fallbacks (|β| ≥ 0.3 rad: libm sin/cos; the linear airfoil beyond stall),
+    /// decided per chunk.
     #[inline]
-    fn blade_sums<C: Fn(f64, f64) -> (f64, f64)>(&self, kin: &RotorKinematics, pitch: &PitchInput, q: &[f64], qd: &[f64], lam: &[f64], coeff: C) -> BladeSums {
+    fn blade_sums<C: Fn(V, V) -> (V, V)>(&self, kin: &RotorKinematics, pitch: &PitchInput, q: &[f64], qd: &[f64], lam: &[f64], coeff: C) -> BladeSums {
         let om = self.omega;
         let omr = om * self.radius;
         let v = kin.v_hub;
         let w = kin.omega_body;
         let wz = w.z + om;
-        let half_rho_c = 0.5 * kin.density * self.chord;
+        let half_rho_c_dr = 0.5 * kin.density * self.chord * self.dr;
         let inv_a = 1.0 / kin.speed_of_sound;
-        let mut f_tot = Vector3::zeros();
-        let mut m_tot = Vector3::zeros();
-        let (mut qm0, mut qm1c, mut qm1s) = (0.0, 0.0, 0.0);
-        let (mut cs, mut cc) = (0.0, 0.0);
-        let s0 = self.mode.s0;
-        let s1 = self.mode.s1;
-        for st in &self.stations {
-            let (c, s) = (st.c, st.s);
-            let qj = q[0] + q[1] * c + q[2] * s;
-            let qdj = qd[0] + (qd[1] + om * q[2]) * c + (qd[2] - om * q[1]) * s;
-            let theta_j = pitch.theta0 + pitch.a1c * st.cp + pitch.b1c * st.sp - self.tan_delta3 * self.dphi_root * qj;
+        let k = V::splat;
+        let (q0, q1, q2) = (k(q[0]), k(q[1]), k(q[2]));
+        let (qd0, qd1, qd2) = (k(qd[0]), k(qd[1] + om * q[2]), k(qd[2] - om * q[1]));
+        let theta_root = self.tan_delta3 * self.dphi_root;
+        let zero = V::splat(0.0);
+        // lane-wise accumulators: force, moment, Σφf_z·(1, c, s), Σ r f_z·(s, c)
+        let mut acc = [zero; 11];
+        for ch in &self.chunks {
+            let (c, s, r) = (ch.c, ch.s, ch.r);
+            let qj = q0 + q1 * c + q2 * s;
+            let qdj = qd0 + qd1 * c + qd2 * s;
+            let theta = pitch.theta0 + pitch.a1c * ch.cp + pitch.b1c * ch.sp - theta_root * qj + ch.twist;
             let lam_j = lam[1] * s + lam[2] * c;
-            let (mut fx, mut fy, mut fz) = (0.0, 0.0, 0.0);
-            let (mut mx, mut my, mut mz) = (0.0, 0.0, 0.0);
-            let mut qa = 0.0;
-            let mut lift_moment = 0.0;
-            for e in &self.elems {
-                let r = e.r;
-                let wdef = e.phi * qj;
-                let beta = e.dphi * qj;
-                let wdot = e.phi * qdj;
-                let vi = omr * (lam[0] + e.r_over_r * lam_j);
-                // position ρ = (r c, r s, wdef); (ω + Ωk) × ρ
-                let (px, py, pz) = (r * c, r * s, wdef);
-                let vx = v.x + (w.y * pz - wz * py);
-                let vy = v.y + (wz * px - w.x * pz);
-                let vz = v.z + (w.x * py - w.y * px) + wdot + vi;
-                let ut = -s * vx + c * vy;
-                let (sb, cb) = small_sin_cos(beta);
-                let up = cb * vz - sb * (c * vx + s * vy);
-                let u2 = ut * ut + up * up;
-                if u2 < 1e-12 { continue; }
-                let u = u2.sqrt();
-                let inv_u = 1.0 / u;
-                let alpha = theta_j + e.twist - fast_atan2(up, ut);
-                let (cl, cd) = coeff(alpha, u * inv_a);
-                let qdyn = half_rho_c * u2 * self.dr;
-                let (l, d) = (qdyn * cl, qdyn * cd);
-                let ft = -(d * ut + l * up) * inv_u;
-                let fn_ = (l * ut - d * up) * inv_u;
-                // f = F_t e_t + F_n n,  n = cb k − sb e_r
-                let ex = -ft * s - fn_ * sb * c;
-                let ey = ft * c - fn_ * sb * s;
-                let ez = fn_ * cb;
-                fx += ex; fy += ey; fz += ez;
-                mx += py * ez - pz * ey;
-                my += pz * ex - px * ez;
-                mz += px * ey - py * ex;
-                qa += e.phi * ez;
-                lift_moment += r * ez;
+            let pz = ch.phi * qj;
+            let beta = ch.dphi * qj;
+            let wdot = ch.phi * qdj;
+            let vi = omr * (lam[0] + ch.r_over_r * lam_j);
+            // position ρ = (r c, r s, w); (ω + Ωk) × ρ
+            let (px, py) = (r * c, r * s);
+            let vx = v.x + (w.y * pz - wz * py);
+            let vy = v.y + (wz * px - w.x * pz);
+            let vz = v.z + (w.x * py - w.y * px) + wdot + vi;
+            let ut = vy * c - vx * s;
+            let (sb, cb) = if beta.abs().simd_ge(SMALL_SLOPE).any() {
+                // a large flap slope: exact sine and cosine lane by lane
+                let (mut sb, mut cb) = ([0.0; LANES], [0.0; LANES]);
+                for (l, b) in beta.to_array().iter().enumerate() { (sb[l], cb[l]) = b.sin_cos(); }
+                (V::from_array(sb), V::from_array(cb))
+            } else {
+                small_sin_cos_poly(beta)
+            };
+            let up = cb * vz - sb * (c * vx + s * vy);
+            let u2 = ut * ut + up * up;
+            // an element at rest in the air carries no load (weight 0 instead of a branch)
+            let still = u2.simd_lt(1e-12);
+            let weight = still.select(zero, ch.weight);
+            let u = still.select(V::splat(1e-12), u2).sqrt();
+            let inv_u = 1.0 / u;
+            let qdyn = half_rho_c_dr * u2 * weight;
+            let alpha = theta - fast_atan2(up, ut);
+            let (cl, cd) = coeff(alpha, u * inv_a);
+            let (l, d) = (qdyn * cl, qdyn * cd);
+            let ft = -(d * ut + l * up) * inv_u;
+            let fn_ = (l * ut - d * up) * inv_u;
+            // f = F_t e_t + F_n n,  n = cb k − sb e_r
+            let fnsb = fn_ * sb;
+            let ex = -(ft * s) - fnsb * c;
+            let ey = ft * c - fnsb * s;
+            let ez = fn_ * cb;
+            let qa = ch.phi * ez;
+            let rez = r * ez;
+            for (a, x) in acc.iter_mut().zip([ex, ey, ez, py * ez - pz * ey, pz * ex - px * ez, px * ey - py * ex, qa, qa * c, qa * s, rez * s, rez * c]) {
+                *a += x;
             }
-            // inertial generalized force of the hub's rotation and gravity
-            let g_j = 2.0 * om * (w.x * c + w.y * s);
-            let qj_total = qa - s1 * g_j + s0 * kin.gravity.z;
-            qm0 += qj_total;
-            qm1c += qj_total * c;
-            qm1s += qj_total * s;
-            f_tot += Vector3::new(fx, fy, fz);
-            m_tot += Vector3::new(mx, my, mz);
-            cs += lift_moment * s;
-            cc += lift_moment * c;
         }
-        BladeSums { f_tot, m_tot, qm: [qm0, qm1c, qm1s], cs, cc }
+        let sum = |i: usize| acc[i].reduce_add();
+        BladeSums {
+            f_tot: Vector3::new(sum(0), sum(1), sum(2)),
+            m_tot: Vector3::new(sum(3), sum(4), sum(5)),
+            qm: [sum(6), sum(7), sum(8)],
+            cs: sum(9), cc: sum(10),
+        }
     }
 
     fn finish_loads(&self, kin: &RotorKinematics, q: &[f64], qd: &[f64], lam: &[f64], sums: BladeSums) -> RotorLoads {
@@ -295,9 +332,14 @@ impl Rotor {
         let omr = om * self.radius;
         let v = kin.v_hub;
         let w = kin.omega_body;
-        let nw = self.stations.len() as f64;
+        let nw = self.nw as f64;
         let s0 = self.mode.s0;
         let s1 = self.mode.s1;
+        // the stations' inertial generalized forces −S1·2Ω(ω_x cos ψ + ω_y sin ψ) + S0 g_z in
+        // closed form (Σ cos = Σ sin = Σ cos sin = 0, Σ cos² = Σ sin² = Nw/2 for Nw ≥ 3)
+        let qm0 = qm0 + nw * s0 * kin.gravity.z;
+        let qm1c = qm1c - s1 * 2.0 * om * w.x * nw / 2.0;
+        let qm1s = qm1s - s1 * 2.0 * om * w.y * nw / 2.0;
         let qmod = [qm0 / nw, 2.0 * qm1c / nw, 2.0 * qm1s / nw];
         // multi-blade flap accelerations
         let ms = self.mode.m_star;
@@ -353,30 +395,41 @@ impl Rotor {
     }
 }
 
-/// `atan2(y, x)` by a least-squares polynomial of degree 8 in t² for atan(t) on [0, 1]
-/// (maximum error 1.2e-8 rad over the whole circle), about four times cheaper than libm's
-/// in the rotor's inner loop. Continuous across the octant switches.
-#[inline]
-pub fn fast_atan2(y: f64, x: f64) -> f64 {
-    const C: [f64; 9] = [0.9999999842426355, -0.3333306678069148, 0.19992483578500278, -0.1420257051168455,
-        0.10636754098037052, -0.07495445443098941, 0.04258760746232912, -0.016005030501466417, 0.0028340642984427465];
+/// Coefficients of the least-squares polynomial of degree 8 in t² for atan(t) on [0, 1].
+const ATAN_C: [f64; 9] = [0.9999999842426355, -0.3333306678069148, 0.19992483578500278, -0.1420257051168455,
+    0.10636754098037052, -0.07495445443098941, 0.04258760746232912, -0.016005030501466417, 0.0028340642984427465];
+
+/// `atan2(y, x)` lane by lane by a least-squares polynomial of degree 8 in t² for atan(t) on
+/// [0, 1] (maximum error 1.2e-8 rad over the whole circle), several times cheaper than libm's
+/// in the rotor's inner loop. Continuous across the octant switches; written with selects
+/// only. `atan2(0, 0) = 0`.
+#[inline(always)]
+pub fn fast_atan2(y: V, x: V) -> V {
     let (ax, ay) = (x.abs(), y.abs());
-    if ax == 0.0 && ay == 0.0 { return 0.0; }
-    let (t, swap) = if ax >= ay { (ay / ax, false) } else { (ax / ay, true) };
+    let swap = ay.simd_gt(ax);
+    let num = swap.select(ax, ay);
+    let den = swap.select(ay, ax);
+    let den = den.simd_eq(0.0).select(V::splat(1.0), den);
+    let t = num / den;
     let t2 = t * t;
-    let mut p = C[8];
-    for k in (0..8).rev() { p = p * t2 + C[k]; }
-    let mut a = t * p;
-    if swap { a = std::f64::consts::FRAC_PI_2 - a; }
-    if x < 0.0 { a = PI - a; }
-    if y < 0.0 { -a } else { a }
+    let mut p = V::splat(ATAN_C[8]);
+    for k in (0..8).rev() { p = p * t2 + ATAN_C[k]; }
+    let a = t * p;
+    let a = swap.select(std::f64::consts::FRAC_PI_2 - a, a);
+    let a = x.simd_lt(0.0).select(PI - a, a);
+    y.simd_lt(0.0).select(-a, a)
 }
 
-/// `(sin β, cos β)` by their Taylor series for the small flap slopes (|β| < 0.3 rad, error below
-/// 1e-10), libm otherwise.
-#[inline]
-pub fn small_sin_cos(b: f64) -> (f64, f64) {
-    if b.abs() >= 0.3 { return b.sin_cos(); }
+/// [`fast_atan2`] of one pair.
+pub fn fast_atan2_scalar(y: f64, x: f64) -> f64 { fast_atan2(V::splat(y), V::splat(x)).to_array()[0] }
+
+/// The flap slopes below which [`small_sin_cos_poly`] is used (the Taylor series' error is
+/// below 1e-10 there).
+pub const SMALL_SLOPE: f64 = 0.3;
+
+/// `(sin β, cos β)` lane by lane by their Taylor series, accurate to 1e-10 for |β| < [`SMALL_SLOPE`].
+#[inline(always)]
+pub fn small_sin_cos_poly(b: V) -> (V, V) {
     let b2 = b * b;
     let s = b * (1.0 - b2 * (1.0 / 6.0) * (1.0 - b2 * (1.0 / 20.0) * (1.0 - b2 * (1.0 / 42.0) * (1.0 - b2 * (1.0 / 72.0)))));
     let c = 1.0 - b2 * 0.5 * (1.0 - b2 * (1.0 / 12.0) * (1.0 - b2 * (1.0 / 30.0) * (1.0 - b2 * (1.0 / 56.0))));
@@ -393,19 +446,90 @@ mod tests {
             let a = -PI + 2.0 * PI * (i as f64 + 0.37) / 2000.0;
             for r in [1e-3, 1.0, 250.0] {
                 let (y, x) = (r * a.sin(), r * a.cos());
-                worst = worst.max((fast_atan2(y, x) - y.atan2(x)).abs());
+                worst = worst.max((fast_atan2_scalar(y, x) - y.atan2(x)).abs());
             }
         }
         assert!(worst < 2e-8, "worst error {worst}");
-        assert_eq!(fast_atan2(0.0, 0.0), 0.0);
-        assert!((fast_atan2(1.0, -1e-300) - PI / 2.0).abs() < 1e-8);
+        assert_eq!(fast_atan2_scalar(0.0, 0.0), 0.0);
+        assert!((fast_atan2_scalar(1.0, -1e-300) - PI / 2.0).abs() < 1e-8);
+        // the lanes are independent
+        let got = fast_atan2(V::from_array([1.0, -1.0, 0.5, -2.0]), V::from_array([1.0, 1.0, -3.0, -0.1])).to_array();
+        for (g, (y, x)) in got.iter().zip([(1.0f64, 1.0), (-1.0, 1.0), (0.5, -3.0), (-2.0, -0.1)]) { assert!((g - y.atan2(x)).abs() < 2e-8); }
     }
     #[test]
     fn small_sin_cos_matches_libm() {
-        for i in -100..=100 {
+        for i in -60..=60 {
             let b = i as f64 * 0.005;
-            let (s, c) = small_sin_cos(b);
-            assert!((s - b.sin()).abs() < 1e-10 && (c - b.cos()).abs() < 1e-10, "{b}");
+            let (s, c) = small_sin_cos_poly(V::splat(b));
+            assert!((s.to_array()[0] - b.sin()).abs() < 1e-10 && (c.to_array()[0] - b.cos()).abs() < 1e-10, "{b}");
         }
     }
+
+    /// The element loop written the plain way, one element at a time with libm's atan2 and
+    /// sin/cos and the scalar airfoil, straight from the module doc's equations.
+    fn reference_sums(rotor: &Rotor, kin: &RotorKinematics, pitch: &PitchInput, q: &[f64; 3], qd: &[f64; 3], lam: &[f64; 3]) -> [f64; 11] {
+        let (om, w, v) = (rotor.omega, kin.omega_body, kin.v_hub);
+        let mut out = [0.0; 11];
+        for ch in &rotor.chunks {
+            for l in 0..LANES {
+                let g = |x: V| x.to_array()[l];
+                let (r, c, s, phi, dphi) = (g(ch.r), g(ch.c), g(ch.s), g(ch.phi), g(ch.dphi));
+                if g(ch.weight) == 0.0 { continue; }
+                let qj = q[0] + q[1] * c + q[2] * s;
+                let qdj = qd[0] + (qd[1] + om * q[2]) * c + (qd[2] - om * q[1]) * s;
+                let theta = pitch.theta0 + pitch.a1c * g(ch.cp) + pitch.b1c * g(ch.sp) - rotor.tan_delta3 * rotor.dphi_root * qj + g(ch.twist);
+                let rho = Vector3::new(r * c, r * s, phi * qj);
+                let vel = v + (w + Vector3::new(0.0, 0.0, om)).cross(&rho)
+                    + Vector3::new(0.0, 0.0, phi * qdj + om * rotor.radius * (lam[0] + g(ch.r_over_r) * (lam[1] * s + lam[2] * c)));
+                let (e_r, e_t) = (Vector3::new(c, s, 0.0), Vector3::new(-s, c, 0.0));
+                let (sb, cb) = (dphi * qj).sin_cos();
+                let n = Vector3::new(0.0, 0.0, cb) - e_r * sb;
+                let (ut, up) = (vel.dot(&e_t), vel.dot(&n));
+                let u = (ut * ut + up * up).sqrt();
+                let (cl, cd) = rotor.airfoil.coefficients(theta - up.atan2(ut), u / kin.speed_of_sound);
+                let qdyn = 0.5 * kin.density * rotor.chord * rotor.dr * u * u;
+                let (ft, fn_) = (-(qdyn * cd * ut + qdyn * cl * up) / u, (qdyn * cl * ut - qdyn * cd * up) / u);
+                let f = e_t * ft + n * fn_;
+                let m = rho.cross(&f);
+                let vals = [f.x, f.y, f.z, m.x, m.y, m.z, phi * f.z, phi * f.z * c, phi * f.z * s, r * f.z * s, r * f.z * c];
+                for (o, x) in out.iter_mut().zip(vals) { *o += x; }
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn simd_element_loop_matches_the_plain_loop() {
+        use crate::aircraft::Aircraft;
+        use crate::simulation::Parameters;
+        // Nr·Nw = 7·9 = 63 is not a multiple of the lanes (padding); the tail rotor has the
+        // linear airfoil; large flap states take the exact sin/cos path, the high speed puts
+        // inboard elements in reverse flow and beyond stall
+        let p = Parameters { nr: 7, nw: 9, ..Parameters::default() };
+        let heli = crate::model::Helicopter::new(&p, &Aircraft::uh60a()).unwrap();
+        let kin = RotorKinematics {
+            v_hub: Vector3::new(-80.0, 4.0, 3.0), omega_body: Vector3::new(0.1, -0.2, 0.05),
+            gravity: Vector3::new(0.5, 0.2, -9.8), density: 1.1, speed_of_sound: 335.0,
+        };
+        let pitch = PitchInput { theta0: 0.2, a1c: 0.03, b1c: -0.08 };
+        for rotor in [&heli.main, &heli.tail] {
+            let weights: f64 = rotor.chunks.iter().map(|c| c.weight.reduce_add()).sum();
+            assert_eq!(weights as usize, rotor.nr() * rotor.nw());
+            for q in [[0.02, 0.01, -0.015], [0.9, -0.5, 0.6]] {
+                let (qd, lam) = ([0.3, -0.2, 0.1], [0.05, 0.01, -0.02]);
+                let reference = reference_sums(rotor, &kin, &pitch, &q, &qd, &lam);
+                let sums = match &rotor.airfoil {
+                    Airfoil::Tables { grid, cd_increment } => rotor.blade_sums(&kin, &pitch, &q, &qd, &lam, |a, m| Airfoil::tables_lanes(grid, *cd_increment, a, m)),
+                    Airfoil::Linear { a, cl_max, d0, d1, d2 } => rotor.blade_sums(&kin, &pitch, &q, &qd, &lam, |x, _| Airfoil::linear_lanes(*a, *cl_max, *d0, *d1, *d2, x)),
+                };
+                let got = [sums.f_tot.x, sums.f_tot.y, sums.f_tot.z, sums.m_tot.x, sums.m_tot.y, sums.m_tot.z, sums.qm[0], sums.qm[1], sums.qm[2], sums.cs, sums.cc];
+                let scale = reference.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                for (i, (g, r)) in got.iter().zip(&reference).enumerate() {
+                    // fast_atan2 is within 1.2e-8 rad of atan2; the sums within 1e-6 of their scale
+                    assert!((g - r).abs() <= 1e-6 * scale, "sum {i}: {g} against {r} (scale {scale}, q {q:?})");
+                }
+            }
+        }
+    }
+
 }

@@ -52,9 +52,8 @@ pub struct UniformGrid2 {
     x0: f64, inv_dx: f64, nx: usize, y0: f64, inv_dy: f64, ny: usize,
     /// Cell (i, j) at `i (ny − 1) + j`: for both tables k (interleaved), the value at (x_i, y_j),
     /// its step to (x_i, y_{j+1}), the value at (x_{i+1}, y_j) and its step to (x_{i+1}, y_{j+1}):
-    /// one bounds-checked load per lookup, the differences of the bilinear formula precomputed
-    /// (bit-identical to computing them in the lookup).
-    cells: Vec<[f64; 8]>,
+    /// one load per lookup, the differences of the bilinear formula precomputed.
+    cells: Box<[[f64; 8]]>,
 }
 
 impl UniformGrid2 {
@@ -71,11 +70,12 @@ impl UniformGrid2 {
                             a[i + 1][j], b[i + 1][j], a[i + 1][j + 1] - a[i + 1][j], b[i + 1][j + 1] - b[i + 1][j]]);
             }
         }
-        Ok(UniformGrid2 { x0: x[0], inv_dx: 1.0 / (x[1] - x[0]), nx: x.len(), y0: y[0], inv_dy: 1.0 / (y[1] - y[0]), ny: y.len(), cells })
+        Ok(UniformGrid2 { x0: x[0], inv_dx: 1.0 / (x[1] - x[0]), nx: x.len(), y0: y[0], inv_dy: 1.0 / (y[1] - y[0]), ny: y.len(), cells: cells.into_boxed_slice() })
     }
-    #[inline]
+    /// Cell index and fraction along one axis, clamped to the grid; branch-free (selects), NaN
+    /// lands in cell 0 (the saturating cast), so the index is always in range.
+    #[inline(always)]
     fn locate(v: f64, v0: f64, inv_dv: f64, n: usize) -> (usize, f64) {
-        // clamp to [0, n−1] (NaN passes, as with f64::clamp, without its min ≤ max assertion)
         let s = (v - v0) * inv_dv;
         let hi = (n - 1) as f64;
         let s = if s > hi { hi } else { s };
@@ -84,13 +84,44 @@ impl UniformGrid2 {
         let i = (s as i32).min(n as i32 - 2);
         (i as usize, s - i as f64)
     }
-    #[inline]
+    /// (a, b) at (x, y), bilinear.
+    #[inline(always)]
     pub fn eval(&self, x: f64, y: f64) -> (f64, f64) {
         let (i, tx) = Self::locate(x, self.x0, self.inv_dx, self.nx);
         let (j, ty) = Self::locate(y, self.y0, self.inv_dy, self.ny);
-        let c = &self.cells[i * (self.ny - 1) + j];
+        // the index is in range by construction; `min` lets the compiler drop the bounds check
+        let c = &self.cells[(i * (self.ny - 1) + j).min(self.cells.len() - 1)];
         let f = |k: usize| (c[k] + ty * c[2 + k]) * (1.0 - tx) + (c[4 + k] + ty * c[6 + k]) * tx;
         (f(0), f(1))
+    }
+
+    /// [`UniformGrid2::eval`] of four points at once: the cell search in SIMD lanes, one load of
+    /// each point's cell, the bilinear formula in lanes again (same values as `eval`).
+    #[inline(always)]
+    pub fn eval_lanes(&self, x: wide::f64x4, y: wide::f64x4) -> (wide::f64x4, wide::f64x4) {
+        use wide::f64x4 as V;
+        let locate = |v: V, v0: f64, inv_dv: f64, n: usize| {
+            let s = (v - v0) * inv_dv;
+            let hi = (n - 1) as f64;
+            let s = s.simd_gt(hi).select(V::splat(hi), s);
+            let s = s.simd_lt(0.0).select(V::splat(0.0), s);
+            // s ∈ [0, n−1] (or NaN): the cell index is the integer part, at most n − 2; floor by
+            // rounding at 2⁵² (exact for 0 ≤ s < 2⁵², vectorizes without SSE4.1)
+            let r = (s + 4503599627370496.0) - 4503599627370496.0;
+            let i = r.simd_gt(s).select(r - 1.0, r);
+            let i = i.simd_gt((n - 2) as f64).select(V::splat((n - 2) as f64), i);
+            (i, s - i)
+        };
+        let (i, tx) = locate(x, self.x0, self.inv_dx, self.nx);
+        let (j, ty) = locate(y, self.y0, self.inv_dy, self.ny);
+        let flat = (i * (self.ny - 1) as f64 + j).to_array();
+        let last = self.cells.len() - 1;
+        // NaN converts to 0, and `min` keeps every index in range (no bounds-check panic path)
+        let cell = |l: usize| &self.cells[(flat[l] as i32 as usize).min(last)];
+        let (c0, c1, c2, c3) = (cell(0), cell(1), cell(2), cell(3));
+        let g = |k: usize| V::from_array([c0[k], c1[k], c2[k], c3[k]]);
+        let tx1 = 1.0 - tx;
+        ((g(0) + ty * g(2)) * tx1 + (g(4) + ty * g(6)) * tx, (g(1) + ty * g(3)) * tx1 + (g(5) + ty * g(7)) * tx)
     }
 }
 
@@ -139,4 +170,26 @@ mod tests {
         let u = Uniform1::new(&[0.0, 2.0, 4.0], &[0.0, 4.0, 8.0]).unwrap();
         assert!((u.eval(3.0) - 6.0).abs() < 1e-12);
     }
+    #[test]
+    fn lane_lookup_equals_the_scalar_one() {
+        let a: Vec<Vec<f64>> = (0..4).map(|i| (0..5).map(|j| (i * 7 + j * j) as f64).collect()).collect();
+        let b: Vec<Vec<f64>> = a.iter().map(|r| r.iter().map(|v| v.sqrt()).collect()).collect();
+        let g = UniformGrid2::new(&[0.0, 0.5, 1.0, 1.5], &[-2.0, -1.0, 0.0, 1.0, 2.0], &a, &b).unwrap();
+        let xs = [-1.0, 0.0, 0.3, 0.5, 0.77, 1.49, 1.5, 9.0];
+        let ys = [-7.0, -2.0, -1.5, 0.0, 0.25, 1.99, 2.0, 3.0];
+        for k in 0..xs.len() - 3 {
+            for l in 0..ys.len() - 3 {
+                let (x, y) = (wide::f64x4::from_array([xs[k], xs[k + 1], xs[k + 2], xs[k + 3]]), wide::f64x4::from_array([ys[l], ys[l + 3], ys[l + 1], ys[l + 2]]));
+                let (fa, fb) = g.eval_lanes(x, y);
+                for lane in 0..4 {
+                    let (ea, eb) = g.eval(x.to_array()[lane], y.to_array()[lane]);
+                    assert!((fa.to_array()[lane] - ea).abs() < 1e-12 && (fb.to_array()[lane] - eb).abs() < 1e-12);
+                }
+            }
+        }
+        // NaN does not panic or read out of range
+        let (fa, _) = g.eval_lanes(wide::f64x4::splat(f64::NAN), wide::f64x4::splat(0.0));
+        let _ = fa;
+    }
+
 }
