@@ -413,7 +413,7 @@ pub fn fast_atan2(y: V, x: V) -> V {
     let t = num / den;
     let t2 = t * t;
     let mut p = V::splat(ATAN_C[8]);
-    for k in (0..8).rev() { p = p * t2 + ATAN_C[k]; }
+    for k in (0..8).rev() { p = p.mul_add(t2, V::splat(ATAN_C[k])); }
     let a = t * p;
     let a = swap.select(std::f64::consts::FRAC_PI_2 - a, a);
     let a = x.simd_lt(0.0).select(PI - a, a);
@@ -430,10 +430,16 @@ pub const SMALL_SLOPE: f64 = 0.3;
 /// `(sin β, cos β)` lane by lane by their Taylor series, accurate to 1e-10 for |β| < [`SMALL_SLOPE`].
 #[inline(always)]
 pub fn small_sin_cos_poly(b: V) -> (V, V) {
+    // Horner in β² of the Taylor series to β⁹ and β⁸
+    const S: [f64; 5] = [1.0, -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362880.0];
+    const C: [f64; 5] = [1.0, -1.0 / 2.0, 1.0 / 24.0, -1.0 / 720.0, 1.0 / 40320.0];
     let b2 = b * b;
-    let s = b * (1.0 - b2 * (1.0 / 6.0) * (1.0 - b2 * (1.0 / 20.0) * (1.0 - b2 * (1.0 / 42.0) * (1.0 - b2 * (1.0 / 72.0)))));
-    let c = 1.0 - b2 * 0.5 * (1.0 - b2 * (1.0 / 12.0) * (1.0 - b2 * (1.0 / 30.0) * (1.0 - b2 * (1.0 / 56.0))));
-    (s, c)
+    let (mut s, mut c) = (V::splat(S[4]), V::splat(C[4]));
+    for k in (0..4).rev() {
+        s = s.mul_add(b2, V::splat(S[k]));
+        c = c.mul_add(b2, V::splat(C[k]));
+    }
+    (b * s, c)
 }
 
 #[cfg(test)]
