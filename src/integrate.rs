@@ -1,11 +1,14 @@
 //! Time integrators of HeliElastic (MODEL.md §11, "Time integration", paper §4).
 //!
-//! Two integrators live here:
+//! Three integrators live here:
 //!
 //! * [`DormandPrince`]: the explicit embedded Runge-Kutta pair 5(4) of Dormand & Prince with
 //!   automatic step-size control, FSAL, and a 4th-order continuous extension (dense output).
-//!   It integrates the rigid-body, inflow and other first-order states, keeps its step-size
+//!   It integrates all states in the reference scheme (`integrator = 1`), keeps its step-size
 //!   proposal across communication steps and lands exactly on each communication point.
+//! * [`BogackiShampine`]: the embedded pair 3(2) of Bogacki & Shampine (FSAL, 3 evaluations
+//!   per step) with the same step-size control, landing and interface; it integrates the
+//!   rigid-body, inflow and other first-order states in the staggered scheme (`integrator = 0`).
 //! * [`Newmark`]: the Newmark-β method for the blade modal second-order system
 //!   `M ẍ + C ẋ + K x = F(t, x, ẋ)`, by default with average acceleration (γ = ½, β = ¼),
 //!   with the state-dependent aerodynamic load iterated (and optionally linearised) inside
@@ -719,6 +722,441 @@ impl DormandPrince {
         y.copy_from_slice(&self.y_new);
         self.y_last.copy_from_slice(&self.y_new);
         core::mem::swap(&mut self.k1, &mut self.k7);
+        self.t_fsal = t_new;
+        self.fsal_valid = true;
+        self.last_t0 = t0;
+        self.last_h = h;
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bogacki-Shampine 3(2)
+// ---------------------------------------------------------------------------------------------
+
+const BS_C2: f64 = 1.0 / 2.0;
+const BS_C3: f64 = 3.0 / 4.0;
+const BS_A21: f64 = 1.0 / 2.0;
+const BS_A32: f64 = 3.0 / 4.0;
+const BS_A41: f64 = 2.0 / 9.0;
+const BS_A42: f64 = 1.0 / 3.0;
+const BS_A43: f64 = 4.0 / 9.0;
+/// `b − b̂` (3rd-order weights minus the embedded 2nd-order ones).
+const BS_E1: f64 = 2.0 / 9.0 - 7.0 / 24.0;
+const BS_E2: f64 = 1.0 / 3.0 - 1.0 / 4.0;
+const BS_E3: f64 = 4.0 / 9.0 - 1.0 / 3.0;
+const BS_E4: f64 = -1.0 / 8.0;
+
+/// Adaptive Bogacki-Shampine 3(2) integrator with FSAL and Hermite dense output (MODEL.md §11).
+///
+/// Source: P. Bogacki, L. F. Shampine, "A 3(2) pair of Runge-Kutta formulas", Appl. Math.
+/// Lett. 2 (1989) 321-325 (the pair of MATLAB's `ode23`); step-size control and the
+/// starting step as in E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary Differential
+/// Equations I*, 2nd ed., Springer 1993, §II.4, dense output by cubic Hermite interpolation
+/// (ibid. §II.6, which is of order 3 here, the order of the method).
+///
+/// ```text
+///  0    |
+///  1/2  | 1/2
+///  3/4  | 0     3/4
+///  1    | 2/9   1/3   4/9
+/// ------+-----------------------
+///  b    | 2/9   1/3   4/9   0
+///  b̂    | 7/24  1/4   1/3   1/8
+/// ```
+///
+/// The third-order solution is propagated (local extrapolation); the 4th stage is
+/// `f(t+h, y_new)` (FSAL: "first same as last"), so an accepted step costs 3 new evaluations.
+/// Local error estimate `e = h Σ (b_j − b̂_j) k_j`, `b − b̂ = (−5/72, 1/12, 1/9, −1/8)`,
+/// `O(h³)`; error norm `err = sqrt((1/n) Σ (e_i/sc_i)²)`, `sc_i = atol + rtol·max(|y_i|,
+/// |y_new_i|)`, accepted if `err ≤ 1`; new step `h·clamp(safety·err^(−1/3), fac_min, fac_max)`,
+/// not growing after a rejection (the exponent is 1/(q+1) with q = 2 the order of the
+/// estimator). Dense output on `[t₀, t₀+h]`, `θ ∈ [0, 1]`: the cubic Hermite interpolant of
+/// `(y₀, k₁)` and `(y₁, k₄)`.
+///
+/// The interface is that of [`DormandPrince`] as the staggered scheme uses it. Only forward
+/// integration is supported. All buffers are allocated in [`new`](Self::new).
+#[derive(Debug, Clone)]
+pub struct BogackiShampine {
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance.
+    pub atol: f64,
+    /// Largest step (default `+∞`).
+    pub h_max: f64,
+    /// Smallest step reachable by rejections before [`StepError::StepTooSmall`] (default 1e-12).
+    pub h_min: f64,
+    /// Safety factor of the controller (default 0.9).
+    pub safety: f64,
+    /// Smallest step-change factor (default 0.2).
+    pub fac_min: f64,
+    /// Largest step-change factor (default 5).
+    pub fac_max: f64,
+
+    n: usize,
+    h_prop: f64,
+    /// Last accepted error norm (kept for the snapshot's "error memory"; the controller is the
+    /// standard one and does not use it).
+    err_old: f64,
+    fsal_valid: bool,
+    t_fsal: f64,
+    y_last: Vec<f64>,
+    k1: Vec<f64>,
+    k2: Vec<f64>,
+    k3: Vec<f64>,
+    k4: Vec<f64>,
+    y_stage: Vec<f64>,
+    y_new: Vec<f64>,
+    /// Dense output: y₀, y₁, h k₁, h k₄ of the last accepted step.
+    d_y0: Vec<f64>,
+    d_y1: Vec<f64>,
+    d_f0: Vec<f64>,
+    d_f1: Vec<f64>,
+    last_t0: f64,
+    last_h: f64,
+    stats: DpStats,
+}
+
+impl BogackiShampine {
+    /// Allocate an integrator for `n` states (MODEL.md §11); the stepping functions never
+    /// allocate.
+    pub fn new(n: usize, rtol: f64, atol: f64) -> Self {
+        let z = || vec![0.0; n];
+        BogackiShampine {
+            rtol,
+            atol,
+            h_max: f64::INFINITY,
+            h_min: 1e-12,
+            safety: 0.9,
+            fac_min: 0.2,
+            fac_max: 5.0,
+            n,
+            h_prop: 0.0,
+            err_old: 1e-4,
+            fsal_valid: false,
+            t_fsal: f64::NAN,
+            y_last: z(),
+            k1: z(),
+            k2: z(),
+            k3: z(),
+            k4: z(),
+            y_stage: z(),
+            y_new: z(),
+            d_y0: z(),
+            d_y1: z(),
+            d_f0: z(),
+            d_f1: z(),
+            last_t0: 0.0,
+            last_h: 0.0,
+            stats: DpStats::default(),
+        }
+    }
+
+    /// Number of states (MODEL.md §11).
+    pub fn dim(&self) -> usize {
+        self.n
+    }
+
+    /// Integrate `y` from `*t` to `t_end`, landing exactly on `t_end` (as
+    /// [`DormandPrince::integrate`]).
+    pub fn integrate<E, F>(&mut self, f: &mut F, t: &mut f64, y: &mut [f64], t_end: f64) -> Result<(), StepError<E>>
+    where
+        F: FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
+    {
+        loop {
+            let tiny = 1e-12 * t.abs().max(1.0);
+            let rem = t_end - *t;
+            if rem.abs() <= tiny {
+                *t = t_end;
+                return Ok(());
+            }
+            if rem < 0.0 {
+                return Ok(());
+            }
+            self.step(f, t, y, t_end)?;
+        }
+    }
+
+    /// One adaptive (accepted) step from `(*t, y)` not beyond `t_end`; returns the step taken
+    /// (MODEL.md §11). The same landing rule as [`DormandPrince::step`]: the step is stretched
+    /// by at most 1 % to land on `t_end`, and a shortened landing step keeps the proposal.
+    pub fn step<E, F>(&mut self, f: &mut F, t: &mut f64, y: &mut [f64], t_end: f64) -> Result<f64, StepError<E>>
+    where
+        F: FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
+    {
+        assert_eq!(y.len(), self.n, "state length");
+        let t0 = *t;
+        let rem = t_end - t0;
+        if !(rem > 0.0) {
+            return Ok(0.0);
+        }
+        self.ensure_k1(f, t0, y)?;
+        if !(self.h_prop > 0.0 && self.h_prop.is_finite()) {
+            self.h_prop = self.initial_step(f, t0, y)?;
+        }
+        let h_min = self.h_min.max(16.0 * f64::EPSILON * t0.abs());
+        let mut rejected_before = false;
+        loop {
+            let p = self.h_prop.min(self.h_max);
+            let (h, landing) = if 1.01 * p >= rem { (rem, true) } else { (p, false) };
+            let shortened = landing && rem < p;
+            let t_new = if landing { t_end } else { t0 + h };
+            match self.trial(f, t0, y, h, t_new)? {
+                Trial::Done(err) if err <= 1.0 => {
+                    self.stats.accepted += 1;
+                    if !shortened {
+                        let mut fac = if err == 0.0 { self.fac_max } else { self.safety * err.powf(-1.0 / 3.0) };
+                        fac = fac.clamp(self.fac_min, self.fac_max);
+                        if rejected_before {
+                            fac = fac.min(1.0);
+                        }
+                        self.h_prop = (h * fac).min(self.h_max);
+                        self.err_old = err.max(1e-4);
+                    } else {
+                        self.h_prop = p;
+                    }
+                    self.accept(y, t0, h, t_new);
+                    *t = t_new;
+                    return Ok(h);
+                }
+                outcome => {
+                    self.stats.rejected += 1;
+                    rejected_before = true;
+                    let fac = match outcome {
+                        Trial::Done(err) => (self.safety * err.powf(-1.0 / 3.0)).clamp(self.fac_min, 1.0),
+                        Trial::NonFinite => self.fac_min,
+                    };
+                    let h_new = h * fac;
+                    if !(h_new >= h_min) {
+                        return Err(StepError::StepTooSmall { t: t0 });
+                    }
+                    self.h_prop = h_new;
+                }
+            }
+        }
+    }
+
+    /// One step of exactly `h` without error control (MODEL.md §11); returns the error norm of
+    /// the embedded estimate (not acted upon). Updates FSAL and dense output, not the proposal.
+    pub fn fixed_step<E, F>(&mut self, f: &mut F, t: &mut f64, y: &mut [f64], h: f64) -> Result<f64, StepError<E>>
+    where
+        F: FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
+    {
+        assert_eq!(y.len(), self.n, "state length");
+        let t0 = *t;
+        self.ensure_k1(f, t0, y)?;
+        let t_new = t0 + h;
+        match self.trial(f, t0, y, h, t_new)? {
+            Trial::Done(err) => {
+                self.stats.accepted += 1;
+                self.accept(y, t0, h, t_new);
+                *t = t_new;
+                Ok(err)
+            }
+            Trial::NonFinite => Err(StepError::NonFinite { t: t0 }),
+        }
+    }
+
+    /// Dense output on the last accepted step (MODEL.md §11): `out = y(t₀ + θ h)` by the cubic
+    /// Hermite interpolant, `θ ∈ [0, 1]`; exact at both ends. Zeros before any step.
+    pub fn dense(&self, theta: f64, out: &mut [f64]) {
+        assert_eq!(out.len(), self.n, "output length");
+        let t2 = theta * theta;
+        let t3 = t2 * theta;
+        let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
+        let h10 = t3 - 2.0 * t2 + theta;
+        let h01 = -2.0 * t3 + 3.0 * t2;
+        let h11 = t3 - t2;
+        for i in 0..self.n {
+            out[i] = h00 * self.d_y0[i] + h10 * self.d_f0[i] + h01 * self.d_y1[i] + h11 * self.d_f1[i];
+        }
+    }
+
+    /// Start `t₀` of the last accepted step (MODEL.md §11).
+    pub fn last_step_start(&self) -> f64 {
+        self.last_t0
+    }
+
+    /// Size `h` of the last accepted step (0 before any step), MODEL.md §11.
+    pub fn last_step_size(&self) -> f64 {
+        self.last_h
+    }
+
+    /// Forget the FSAL derivative, the step proposal and the error memory (MODEL.md §11).
+    pub fn reset(&mut self) {
+        self.fsal_valid = false;
+        self.h_prop = 0.0;
+        self.err_old = 1e-4;
+    }
+
+    /// Mark the FSAL derivative invalid (see [`DormandPrince::invalidate`]).
+    pub fn invalidate(&mut self) {
+        self.fsal_valid = false;
+    }
+
+    /// Hand over `k1 = f(t, y)` computed by the caller (see [`DormandPrince::set_first_stage`]).
+    pub fn set_first_stage(&mut self, t: f64, y: &[f64], k1: &[f64]) {
+        assert!(y.len() == self.n && k1.len() == self.n, "state length");
+        if t.is_finite() && y.iter().chain(k1).all(|v| v.is_finite()) {
+            self.y_last.copy_from_slice(y);
+            self.k1.copy_from_slice(k1);
+            self.t_fsal = t;
+            self.fsal_valid = true;
+        } else {
+            self.fsal_valid = false;
+        }
+    }
+
+    /// Make `k1 = f(t, y)` valid (evaluating `f` unless the FSAL derivative is at that point)
+    /// and return it.
+    pub fn first_stage<E, F>(&mut self, f: &mut F, t: f64, y: &[f64]) -> Result<&[f64], StepError<E>>
+    where
+        F: FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
+    {
+        assert_eq!(y.len(), self.n, "state length");
+        self.ensure_k1(f, t, y)?;
+        Ok(&self.k1)
+    }
+
+    /// Step proposal for the next step, 0 if none (MODEL.md §11).
+    pub fn proposed_step(&self) -> f64 {
+        self.h_prop
+    }
+
+    /// Restore a step proposal; `h ≤ 0` or non-finite means "none".
+    pub fn set_proposed_step(&mut self, h: f64) {
+        self.h_prop = if h > 0.0 && h.is_finite() { h } else { 0.0 };
+    }
+
+    /// The last accepted error norm (restored with the snapshot; not used by the controller).
+    pub fn error_memory(&self) -> f64 {
+        self.err_old
+    }
+
+    /// Restore the error memory (MODEL.md §11).
+    pub fn set_error_memory(&mut self, e: f64) {
+        self.err_old = if e > 0.0 && e.is_finite() { e.max(1e-4) } else { 1e-4 };
+    }
+
+    /// Counters (MODEL.md §11).
+    pub fn stats(&self) -> DpStats {
+        self.stats
+    }
+
+    /// Zero the counters.
+    pub fn reset_stats(&mut self) {
+        self.stats = DpStats::default();
+    }
+
+    fn ensure_k1<E, F>(&mut self, f: &mut F, t: f64, y: &[f64]) -> Result<(), StepError<E>>
+    where
+        F: FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
+    {
+        if self.fsal_valid && self.t_fsal == t && self.y_last[..] == y[..] {
+            return Ok(());
+        }
+        self.fsal_valid = false;
+        if !y.iter().all(|v| v.is_finite()) {
+            return Err(StepError::NonFinite { t });
+        }
+        self.stats.evaluations += 1;
+        f(t, y, &mut self.k1).map_err(StepError::Model)?;
+        if !self.k1.iter().all(|v| v.is_finite()) {
+            return Err(StepError::NonFinite { t });
+        }
+        self.y_last.copy_from_slice(y);
+        self.t_fsal = t;
+        self.fsal_valid = true;
+        Ok(())
+    }
+
+    fn norm(&self, v: &[f64], y: &[f64]) -> f64 {
+        let s: f64 = (0..self.n).map(|i| (v[i] / (self.atol + self.rtol * y[i].abs())).powi(2)).sum();
+        if self.n == 0 { 0.0 } else { (s / self.n as f64).sqrt() }
+    }
+
+    /// Starting step (Hairer-Nørsett-Wanner §II.4) for order 3; requires a valid `k1`.
+    fn initial_step<E, F>(&mut self, f: &mut F, t: f64, y: &[f64]) -> Result<f64, StepError<E>>
+    where
+        F: FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
+    {
+        let d0 = self.norm(y, y);
+        let d1 = self.norm(&self.k1, y);
+        let mut h0 = if d0 < 1e-10 || d1 < 1e-10 { 1e-6 } else { 0.01 * d0 / d1 };
+        h0 = h0.min(self.h_max);
+        for i in 0..self.n {
+            self.y_stage[i] = y[i] + h0 * self.k1[i];
+        }
+        self.stats.evaluations += 1;
+        f(t + h0, &self.y_stage, &mut self.k2).map_err(StepError::Model)?;
+        for i in 0..self.n {
+            self.k3[i] = self.k2[i] - self.k1[i];
+        }
+        let d2 = self.norm(&self.k3, y) / h0;
+        let dm = d1.max(d2);
+        let h1 = if !dm.is_finite() {
+            h0
+        } else if dm <= 1e-15 {
+            (h0 * 1e-3).max(1e-6)
+        } else {
+            (0.01 / dm).powf(1.0 / 4.0)
+        };
+        Ok((100.0 * h0).min(h1).min(self.h_max).max(self.h_min))
+    }
+
+    /// Stages 2..4, `y_new` and the error norm for step `h` from `(t, y)`; `k1` valid.
+    fn trial<E, F>(&mut self, f: &mut F, t: f64, y: &[f64], h: f64, t_new: f64) -> Result<Trial, StepError<E>>
+    where
+        F: FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
+    {
+        let n = self.n;
+        macro_rules! eval {
+            ($tt:expr, $src:ident, $k:ident) => {{
+                self.stats.evaluations += 1;
+                f($tt, &self.$src, &mut self.$k).map_err(StepError::Model)?;
+                if !self.$k.iter().all(|v| v.is_finite()) {
+                    return Ok(Trial::NonFinite);
+                }
+            }};
+        }
+        for i in 0..n {
+            self.y_stage[i] = y[i] + h * BS_A21 * self.k1[i];
+        }
+        eval!(t + BS_C2 * h, y_stage, k2);
+        for i in 0..n {
+            self.y_stage[i] = y[i] + h * BS_A32 * self.k2[i];
+        }
+        eval!(t + BS_C3 * h, y_stage, k3);
+        for i in 0..n {
+            self.y_new[i] = y[i] + h * (BS_A41 * self.k1[i] + BS_A42 * self.k2[i] + BS_A43 * self.k3[i]);
+        }
+        if !self.y_new.iter().all(|v| v.is_finite()) {
+            return Ok(Trial::NonFinite);
+        }
+        eval!(t_new, y_new, k4);
+        let mut s = 0.0;
+        for i in 0..n {
+            let e = h * (BS_E1 * self.k1[i] + BS_E2 * self.k2[i] + BS_E3 * self.k3[i] + BS_E4 * self.k4[i]);
+            let q = e / (self.atol + self.rtol * y[i].abs().max(self.y_new[i].abs()));
+            s += q * q;
+        }
+        let err = if n == 0 { 0.0 } else { (s / n as f64).sqrt() };
+        if !err.is_finite() {
+            return Ok(Trial::NonFinite);
+        }
+        Ok(Trial::Done(err))
+    }
+
+    /// Accept the trial: dense-output data, copy the state, FSAL swap.
+    fn accept(&mut self, y: &mut [f64], t0: f64, h: f64, t_new: f64) {
+        for i in 0..self.n {
+            self.d_y0[i] = y[i];
+            self.d_y1[i] = self.y_new[i];
+            self.d_f0[i] = h * self.k1[i];
+            self.d_f1[i] = h * self.k4[i];
+        }
+        y.copy_from_slice(&self.y_new);
+        self.y_last.copy_from_slice(&self.y_new);
+        core::mem::swap(&mut self.k1, &mut self.k4);
         self.t_fsal = t_new;
         self.fsal_valid = true;
         self.last_t0 = t0;
@@ -1516,6 +1954,141 @@ mod tests {
         assert_eq!(t, 0.7);
         assert!(n >= 2);
         assert_eq!(dp.step(&mut osc1, &mut t, &mut y, 0.7).unwrap(), 0.0);
+    }
+
+    // ----- Bogacki-Shampine 3(2) --------------------------------------------------------------
+
+    fn bs_fixed_run<F: FnMut(f64, &[f64], &mut [f64]) -> R>(f: &mut F, y0: &[f64], t_end: f64, steps: usize) -> (Vec<f64>, DpStats) {
+        let mut bs = BogackiShampine::new(y0.len(), 1e-6, 1e-6);
+        let mut y = y0.to_vec();
+        let mut t = 0.0;
+        let h = t_end / steps as f64;
+        for _ in 0..steps {
+            bs.fixed_step(f, &mut t, &mut y, h).unwrap();
+        }
+        (y, bs.stats())
+    }
+
+    #[test]
+    fn bs_global_order_three_and_three_evaluations_per_step() {
+        // the oscillator (cos t, −sin t) over [0, 5] and y' = −2ty², y = 1/(1+t²), over [0, 2]
+        let e = |steps| {
+            let (y, _) = bs_fixed_run(&mut osc, &[1.0, 0.0], 5.0, steps);
+            ((y[0] - 5f64.cos()).powi(2) + (y[1] + 5f64.sin()).powi(2)).sqrt()
+        };
+        let (e1, e2, e3) = (e(50), e(100), e(200));
+        let (p1, p2) = (order(e1, e2), order(e2, e3));
+        eprintln!("BS3 osc global errors {e1:e} {e2:e} {e3:e}, orders {p1:.3} {p2:.3}");
+        assert!((2.8..=3.2).contains(&p2), "order {p2}");
+        let er = |steps| (bs_fixed_run(&mut rat, &[1.0], 2.0, steps).0[0] - 0.2).abs();
+        let (e1, e2, e3) = (er(100), er(200), er(400));
+        let (q1, q2) = (order(e1, e2), order(e2, e3));
+        eprintln!("BS3 rat global errors {e1:e} {e2:e} {e3:e}, orders {q1:.3} {q2:.3}");
+        assert!((2.8..=3.2).contains(&q2), "order {q2}");
+        // FSAL: the first step evaluates k1 and three stages, every later step three stages
+        let (_, s) = bs_fixed_run(&mut osc, &[1.0, 0.0], 5.0, 50);
+        assert_eq!(s.evaluations, 1 + 3 * 50);
+    }
+
+    #[test]
+    fn bs_error_estimate_and_dense_output_orders() {
+        // one step from the exact solution of y' = −2ty²: the local error of the propagated
+        // solution is O(h⁴), the embedded estimate O(h³) (the 2nd-order solution's local
+        // error), the Hermite dense output O(h⁴) inside the step
+        let exact = |t: f64| 1.0 / (1.0 + t * t);
+        let t0 = 0.3;
+        let one = |h: f64, theta: f64| {
+            let mut bs = BogackiShampine::new(1, 1.0, 0.0);
+            let (mut t, mut y) = (t0, [exact(t0)]);
+            // rtol 1, atol 0: the error norm is |e| / max(|y0|, |y1|)
+            let err = bs.fixed_step(&mut rat, &mut t, &mut y, h).unwrap() * exact(t0).max(y[0]);
+            let mut out = [0.0];
+            bs.dense(theta, &mut out);
+            assert_eq!((bs.last_step_start(), bs.last_step_size()), (t0, h));
+            ((y[0] - exact(t0 + h)).abs(), err, (out[0] - exact(t0 + theta * h)).abs())
+        };
+        let (a, b) = (one(0.04, 0.5), one(0.02, 0.5));
+        let (pl, pe) = (order(a.0, b.0) - 1.0, order(a.1, b.1) - 1.0);
+        eprintln!("BS3 local error orders: solution {pl:.3} (3), estimate {pe:.3} (2)");
+        assert!((2.7..=3.3).contains(&pl) && (1.7..=2.3).contains(&pe), "{pl} {pe}");
+        for theta in [0.25, 0.5, 0.8] {
+            let (a, b) = (one(0.04, theta).2, one(0.02, theta).2);
+            let p = order(a, b) - 1.0;
+            eprintln!("BS3 dense θ = {theta}: local errors {a:e} {b:e}, order {p:.3}");
+            assert!(p >= 2.7, "dense order {p}");
+        }
+        // the ends of the dense output are the step's ends, exactly
+        let mut bs = BogackiShampine::new(2, 1e-6, 1e-6);
+        let (mut t, mut y) = (0.0, [1.0, 0.0]);
+        let y0 = y;
+        bs.fixed_step(&mut osc, &mut t, &mut y, 0.3).unwrap();
+        let mut out = [0.0; 2];
+        bs.dense(0.0, &mut out);
+        assert_eq!(out, y0);
+        bs.dense(1.0, &mut out);
+        assert_eq!(out, y);
+    }
+
+    #[test]
+    fn bs_adaptive_tolerance_proportionality_and_landing() {
+        // y0' = λ(y0 − cos t) − sin t, y1' = λ(y1 − sin t) + cos t: y = (cos t, sin t) + e^{λt}
+        // over [0, 10], and the oscillator over 4 periods: the global error follows the
+        // tolerance (3rd-order solution, step size from the O(h³) estimate: error ∝ tol).
+        // (A scalar problem is not used: there the estimate's leading term, ∝ y''', vanishes at
+        // isolated points, the step grows through them and the error exceeds the tolerance by
+        // a factor growing as the tolerance shrinks, a known trait of low-order pairs with
+        // local extrapolation; with several components the norm does not vanish.)
+        let lambda = -5.0f64;
+        let mut f = move |t: f64, y: &[f64], d: &mut [f64]| -> R {
+            d[0] = lambda * (y[0] - t.cos()) - t.sin();
+            d[1] = lambda * (y[1] - t.sin()) + t.cos();
+            Ok(())
+        };
+        let t_end = 10.0f64;
+        let decay = (lambda * t_end).exp();
+        let mut prev = (f64::INFINITY, 0, f64::INFINITY);
+        for k in 3..=9 {
+            let tol = 10f64.powi(-k);
+            let mut bs = BogackiShampine::new(2, tol, tol);
+            let (mut t, mut y) = (0.0, [2.0, 1.0]);
+            bs.integrate(&mut f, &mut t, &mut y, t_end).unwrap();
+            assert_eq!(t, t_end);
+            let err = (y[0] - t_end.cos() - decay).abs().max((y[1] - t_end.sin() - decay).abs());
+            let s = bs.stats();
+            let mut b2 = BogackiShampine::new(2, tol, tol);
+            let te = 8.0 * std::f64::consts::PI;
+            let (mut t2, mut y2) = (0.0, [1.0, 0.0]);
+            b2.integrate(&mut osc, &mut t2, &mut y2, te).unwrap();
+            let eo = ((y2[0] - te.cos()).powi(2) + (y2[1] + te.sin()).powi(2)).sqrt();
+            eprintln!("BS3 tol {tol:e}: err {err:e} ({:.2} tol), {s:?}; oscillator err {eo:e} ({:.2} tol)", err / tol, eo / tol);
+            assert!(err < prev.0 && err <= 100.0 * tol, "tol {tol:e}: err {err:e}");
+            assert!(eo < prev.2 && eo <= 100.0 * tol, "tol {tol:e}: oscillator err {eo:e}");
+            assert!(s.accepted as usize > prev.1);
+            prev = (err, s.accepted as usize, eo);
+        }
+        // communication points every 0.01: exact landing, the proposal kept across them, and
+        // a handed-over first stage saves the evaluation
+        let mut bs = BogackiShampine::new(2, 1e-8, 1e-8);
+        let (mut t, mut y) = (0.0, [1.0, 0.0]);
+        for k in 1..=100 {
+            let t_end = k as f64 * 0.01;
+            bs.integrate(&mut osc, &mut t, &mut y, t_end).unwrap();
+            assert_eq!(t, t_end);
+        }
+        assert!(((y[0] - 1f64.cos()).powi(2) + (y[1] + 1f64.sin()).powi(2)).sqrt() < 1e-6);
+        let s0 = bs.stats();
+        bs.invalidate();
+        let mut k1 = [0.0; 2];
+        osc(t, &y, &mut k1).unwrap();
+        bs.set_first_stage(t, &y, &k1);
+        bs.integrate(&mut osc, &mut t, &mut y, 1.01).unwrap();
+        let s1 = bs.stats();
+        assert_eq!(s1.evaluations - s0.evaluations, 3 * (s1.accepted + s1.rejected - s0.accepted - s0.rejected));
+        // an error aborts at the last accepted point
+        let (mut t2, mut y2) = (t, y);
+        let mut failing = |tt: f64, _y: &[f64], _d: &mut [f64]| -> R { if tt > 1.015 { Err(()) } else { Ok(()) } };
+        assert!(matches!(bs.integrate(&mut failing, &mut t2, &mut y2, 1.1), Err(StepError::Model(()))));
+        assert!(t2 <= 1.015 && t2 >= t);
     }
 
     // ----- Newmark ---------------------------------------------------------------------------
