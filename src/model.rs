@@ -14,7 +14,8 @@
 //! | 19-21 | tail-rotor multi-blade flap coordinates |
 //! | 22-27 | their rates, same order |
 //!
-//! The first 16 are the "slow" states that Dormand-Prince integrates in the staggered scheme;
+//! The first 16 are the "slow" states that the adaptive Runge-Kutta pair (Bogacki-Shampine)
+//! integrates in the staggered scheme;
 //! 16-27 are the blade modal system that Newmark integrates (MODEL.md §11).
 
 use crate::aircraft::Aircraft;

@@ -5,7 +5,7 @@
 //! (MODEL.md §10) and the integrators (MODEL.md §11). It knows nothing of FMI.
 
 use crate::controls::Sticks;
-use crate::integrate::{DormandPrince, Newmark, StepError};
+use crate::integrate::{BogackiShampine, DormandPrince, DpStats, Newmark, StepError};
 use crate::model::{ix, Eval, Helicopter, StateVec, N_BLADE, N_SLOW, N_STATES};
 use crate::trim::{self, TrimCondition, TrimMethod};
 use nalgebra::Vector3;
@@ -54,8 +54,11 @@ impl std::error::Error for ModelError {}
 /// Which time integration scheme [`Simulation::advance`] uses (MODEL.md §11).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum IntegratorKind {
-    /// Newmark-β on the blade modal coordinates, staggered with adaptive Dormand-Prince on the rest (FMU `integrator = 0`).
-    NewmarkDormandPrince,
+    /// Newmark-β on the blade modal coordinates, staggered with the adaptive Bogacki-Shampine
+    /// 3(2) Runge-Kutta pair on the rest (FMU `integrator = 0`). (Serialized states of earlier
+    /// versions name it `NewmarkDormandPrince`.)
+    #[serde(alias = "NewmarkDormandPrince")]
+    NewmarkRungeKutta,
     /// One adaptive Dormand-Prince 5(4) over all states (FMU `integrator = 1`), the reference.
     DormandPrince,
 }
@@ -115,7 +118,7 @@ impl Default for Parameters {
             wind_shear_w20: 0.0,
             wind_shear_z0: 0.61,
             wind_shear_start_time: 0.5,
-            integrator: IntegratorKind::NewmarkDormandPrince,
+            integrator: IntegratorKind::NewmarkRungeKutta,
             rel_tol: 1e-6,
             abs_tol: 1e-8,
             newmark_max_step: 0.005,
@@ -257,7 +260,7 @@ impl Snapshot {
     }
 }
 
-/// Largest number of Newmark sub-steps kept per Dormand-Prince step (preallocated).
+/// Largest number of Newmark sub-steps kept per Runge-Kutta step (preallocated).
 const MAX_SUBSTEPS: usize = 256;
 
 /// An evaluation of the model kept for reuse by [`Simulation::refresh`]: valid only for exactly
@@ -270,6 +273,21 @@ impl CachedEval {
         self.t.to_bits() == t.to_bits() && self.shear == shear && self.inputs == *inputs
             && self.x.iter().zip(x).all(|(a, b)| a.to_bits() == b.to_bits())
     }
+}
+
+/// The adaptive Runge-Kutta integrator of a scheme (MODEL.md §11): Dormand-Prince 5(4) over all
+/// states (`integrator = 1`), Bogacki-Shampine 3(2) on the slow states of the staggered scheme.
+#[derive(Debug, Clone)]
+enum Rk { Dp(DormandPrince), Bs(BogackiShampine) }
+
+impl Rk {
+    fn proposed_step(&self) -> f64 { match self { Rk::Dp(r) => r.proposed_step(), Rk::Bs(r) => r.proposed_step() } }
+    fn set_proposed_step(&mut self, h: f64) { match self { Rk::Dp(r) => r.set_proposed_step(h), Rk::Bs(r) => r.set_proposed_step(h) } }
+    fn error_memory(&self) -> f64 { match self { Rk::Dp(r) => r.error_memory(), Rk::Bs(r) => r.error_memory() } }
+    fn set_error_memory(&mut self, e: f64) { match self { Rk::Dp(r) => r.set_error_memory(e), Rk::Bs(r) => r.set_error_memory(e) } }
+    fn invalidate(&mut self) { match self { Rk::Dp(r) => r.invalidate(), Rk::Bs(r) => r.invalidate() } }
+    fn reset(&mut self) { match self { Rk::Dp(r) => r.reset(), Rk::Bs(r) => r.reset() } }
+    fn stats(&self) -> DpStats { match self { Rk::Dp(r) => r.stats(), Rk::Bs(r) => r.stats() } }
 }
 
 /// A helicopter in flight: model, state, inputs and integrators.
@@ -285,7 +303,7 @@ pub struct Simulation {
     blade_acc: [f64; N_BLADE],
     inputs: Inputs,
     trim_sticks: Sticks,
-    dp: DormandPrince,
+    rk: Rk,
     newmark: Newmark,
     start_time: f64,
     x0: StateVec,
@@ -310,10 +328,20 @@ impl Simulation {
         } else {
             (trim::untrimmed_state(&heli, &cond), Sticks::centred(), None)
         };
-        let n = match params.integrator { IntegratorKind::DormandPrince => N_STATES, IntegratorKind::NewmarkDormandPrince => N_SLOW };
-        let mut dp = DormandPrince::new(n, params.rel_tol, params.abs_tol);
-        dp.h_max = params.newmark_max_step * MAX_SUBSTEPS as f64;
-        dp.h_max = dp.h_max.min(0.1);
+        let n = match params.integrator { IntegratorKind::DormandPrince => N_STATES, IntegratorKind::NewmarkRungeKutta => N_SLOW };
+        let h_max = (params.newmark_max_step * MAX_SUBSTEPS as f64).min(0.1);
+        let rk = match params.integrator {
+            IntegratorKind::DormandPrince => {
+                let mut dp = DormandPrince::new(n, params.rel_tol, params.abs_tol);
+                dp.h_max = h_max;
+                Rk::Dp(dp)
+            }
+            IntegratorKind::NewmarkRungeKutta => {
+                let mut bs = BogackiShampine::new(n, params.rel_tol, params.abs_tol);
+                bs.h_max = h_max;
+                Rk::Bs(bs)
+            }
+        };
         let mut newmark = Newmark::new(N_BLADE);
         // with the aerodynamic stiffness and damping folded into the implicit matrix (see
         // set_load_jacobians) one load evaluation per sub-step is the linearised step of
@@ -323,9 +351,9 @@ impl Simulation {
         newmark.set_matrices(&m, &c, &k);
         let mut sim = Simulation {
             params, heli, t: quantize_time(start_time), t_requested: start_time, x: x0, blade_acc: [0.0; N_BLADE], inputs: Inputs::default(), trim_sticks,
-            dp, newmark, start_time, x0, outputs: Outputs::default(), nodes: Vec::with_capacity(MAX_SUBSTEPS + 1), trim_info, last_eval: None,
+            rk, newmark, start_time, x0, outputs: Outputs::default(), nodes: Vec::with_capacity(MAX_SUBSTEPS + 1), trim_info, last_eval: None,
         };
-        if sim.params.integrator == IntegratorKind::NewmarkDormandPrince {
+        if sim.params.integrator == IntegratorKind::NewmarkRungeKutta {
             sim.set_load_jacobians();
         }
         sim.init_blade_acceleration();
@@ -367,6 +395,9 @@ impl Simulation {
     }
 
     pub fn parameters(&self) -> &Parameters { &self.params }
+    /// Counters of the adaptive Runge-Kutta integrator since the start (accepted and rejected
+    /// steps, its own right-hand-side evaluations; Newmark's load evaluations not included).
+    pub fn integrator_stats(&self) -> DpStats { self.rk.stats() }
     pub fn helicopter(&self) -> &Helicopter { &self.heli }
     /// The current time: exactly the last `t_end` given to [`Simulation::advance`] (the
     /// integration itself runs on a grid of 2⁻³⁰ s, see `advance`).
@@ -384,7 +415,7 @@ impl Simulation {
         inputs.check()?;
         if inputs != self.inputs {
             self.inputs = inputs;
-            self.dp.invalidate();
+            self.rk.invalidate();
             // the flap accelerations jump with the blade pitch: Newmark restarts from them
             self.init_blade_acceleration();
             self.refresh();
@@ -413,14 +444,14 @@ impl Simulation {
         if t_end < self.t - 1e-12 * self.t.abs().max(1.0) {
             return Err(ModelError::Integration(format!("cannot integrate backwards from t = {} to {t_end}", self.t)));
         }
-        let saved = (self.t, self.x, self.blade_acc, self.dp.proposed_step(), self.dp.error_memory());
+        let saved = (self.t, self.x, self.blade_acc, self.rk.proposed_step(), self.rk.error_memory());
         let result = self.advance_segments(t_end);
         match result {
             Ok(()) => { self.t_requested = t_requested; self.refresh(); Ok(()) }
             Err(e) => {
                 self.t = saved.0; self.x = saved.1; self.blade_acc = saved.2;
-                self.dp.set_proposed_step(saved.3); self.dp.set_error_memory(saved.4);
-                self.dp.invalidate();
+                self.rk.set_proposed_step(saved.3); self.rk.set_error_memory(saved.4);
+                self.rk.invalidate();
                 self.last_eval = None;
                 Err(e)
             }
@@ -434,7 +465,7 @@ impl Simulation {
         let has_shear = self.heli.shear.w20 != 0.0;
         if has_shear && self.t < onset && t_end > onset {
             self.advance_segment(onset, false)?;
-            self.dp.invalidate();
+            self.rk.invalidate();
             self.init_blade_acceleration_shear(true);
             self.advance_segment(t_end, true)
         } else {
@@ -446,7 +477,7 @@ impl Simulation {
     fn advance_segment(&mut self, t_end: f64, shear: bool) -> Result<(), ModelError> {
         match self.params.integrator {
             IntegratorKind::DormandPrince => self.advance_dp(t_end, shear),
-            IntegratorKind::NewmarkDormandPrince => self.advance_staggered(t_end, shear),
+            IntegratorKind::NewmarkRungeKutta => self.advance_staggered(t_end, shear),
         }
     }
 
@@ -465,96 +496,94 @@ impl Simulation {
             last = Some(CachedEval { t, x: *x, inputs, shear, e });
             finite(&e.dx, t)
         };
-        let r = self.dp.integrate(&mut f, &mut self.t, &mut self.x, t_end).map_err(step_error);
+        let Rk::Dp(dp) = &mut self.rk else { unreachable!("integrator 1 runs Dormand-Prince") };
+        let r = dp.integrate(&mut f, &mut self.t, &mut self.x, t_end).map_err(step_error);
         self.last_eval = last;
         r
     }
 
-    /// The staggered, iterated scheme (MODEL.md §11). Per Dormand-Prince step on the slow states:
-    /// (1) Newmark predicts the blade states over the step with the slow states frozen;
-    /// (2) Dormand-Prince takes its adaptive step with the blade states interpolated from that
-    /// prediction; (3) Newmark corrects the blade states over the step taken, with the slow
-    /// states from Dormand-Prince's dense output; (4) Dormand-Prince repeats that step (same
-    /// size) with the corrected blade states, and (5) Newmark corrects once more; (4)-(5) are
-    /// skipped when the corrected blade states already agree with the predicted ones within
-    /// the tolerances. The error control of step (2) sets the step size; (4)-(5) remove most of
-    /// the splitting error.
+    /// The staggered scheme (MODEL.md §11). Per Runge-Kutta step `[t0, t1]` on the slow states:
+    /// (1) Newmark advances the blade states over the step with the slow states extrapolated
+    /// linearly, `y(t) ≈ y0 + (t − t0) f(t0, y0, z0)` (the first stage, already known), which
+    /// makes the coupling consistent to second order, the order of Newmark; (2) Bogacki-Shampine
+    /// takes its adaptive step with the blade states interpolated (Hermite) from that
+    /// trajectory. Its last stage, at `(t1, y1)` with exactly the blade states `z1` at the end,
+    /// is the derivative at the new point: the next step's first stage and the outputs'
+    /// evaluation. When the error control shortens the step below the Newmark span (a
+    /// rejection), Newmark is rerun over the step taken with the slow states of the dense
+    /// output, and the derivative at the new point is evaluated afresh.
     fn advance_staggered(&mut self, t_end: f64, shear: bool) -> Result<(), ModelError> {
         let eps = 1e-12 * t_end.abs().max(1.0);
         let sticks = self.sticks();
         let wind = self.wind_ext();
+        let inputs = self.inputs;
         let max_sub = self.params.newmark_max_step;
-        // sub-steps of at most newmark_max_step; the factor keeps ulp-level changes of h from
-        // changing their number
-        let substeps = |h: f64| ((h / max_sub * (1.0 - 1e-9)).ceil() as usize).clamp(1, MAX_SUBSTEPS);
+        // sub-steps of at most newmark_max_step (1 + 1e-6): the factor keeps the 2⁻³⁰ s time grid
+        // (1e-7 of a 0.01 s step) and ulp-level changes of h from changing their number
+        let substeps = |h: f64| ((h / max_sub * (1.0 - 1e-6)).ceil() as usize).clamp(1, MAX_SUBSTEPS);
+        let Rk::Bs(rk) = &mut self.rk else { unreachable!("the staggered scheme runs Bogacki-Shampine") };
+        let heli = &self.heli;
         while t_end - self.t > eps {
-            let mut h = self.dp.proposed_step();
-            if !(h > 0.0) { h = (max_sub * 4.0).min(self.dp.h_max); }
-            h = h.min(self.dp.h_max);
-            // the same landing rule as the Dormand-Prince step (no sliver below 1 % of a step)
-            if self.t + h * 1.01 >= t_end { h = t_end - self.t; }
+            let mut h = rk.proposed_step();
+            if !(h > 0.0) { h = max_sub * 4.0; }
+            h = h.min(rk.h_max);
+            // the step the Runge-Kutta step will try (its proposal and landing rule: no sliver
+            // below 1 % of a step)
+            rk.set_proposed_step(h);
             let t0 = self.t;
+            let t1 = if 1.01 * h >= t_end - t0 { t_end } else { t0 + h };
             let y0: [f64; N_SLOW] = self.x[..N_SLOW].try_into().unwrap();
             let (z0, a0) = (blade_part(&self.x), self.blade_acc);
-            // (1) predictor
-            let frozen = |_: f64, y: &mut [f64; N_SLOW]| { *y = y0; };
-            run_newmark(&self.heli, &mut self.newmark, &mut self.nodes, t0, h, substeps(h), &frozen, z0, a0, &sticks, &wind, shear)?;
-            // (2) Dormand-Prince, adaptive, on the slow states
+            // the first stage f(t0, y0) with the blade states z0 (the FSAL stage of the last step)
+            let mut k1 = [0.0; N_SLOW];
+            self.nodes.clear();
+            self.nodes.push(z0);
+            {
+                let mut f = slow_rhs(heli, &self.nodes, t0, t0, &sticks, &wind, shear, None);
+                k1.copy_from_slice(rk.first_stage(&mut f, t0, &y0).map_err(step_error)?);
+            }
+            // (1) Newmark over [t0, t1] with the slow states extrapolated linearly
+            let extrapolated = |tt: f64, ys: &mut [f64; N_SLOW]| {
+                let d = tt - t0;
+                for i in 0..N_SLOW { ys[i] = y0[i] + d * k1[i]; }
+            };
+            let (mut z1, mut a1) = run_newmark(heli, &mut self.newmark, &mut self.nodes, t0, t1 - t0, substeps(t1 - t0), &extrapolated, z0, a0, &sticks, &wind, shear)?;
+            // (2) the adaptive step on the slow states
             let mut y = y0;
             let mut t = t0;
-            // f(t0, y0) with the blade states at t0 (z0, whatever the nodes after it): kept
-            // for the repetition (4) of the step
-            let mut k1_0 = [0.0; N_SLOW];
+            let mut last: Option<(f64, StateVec, Eval)> = None;
             let taken = {
-                let heli = &self.heli;
-                let nodes = &self.nodes;
-                let mut f = slow_rhs(heli, nodes, t0, h, &sticks, &wind, shear);
-                k1_0.copy_from_slice(self.dp.first_stage(&mut f, t0, &y0).map_err(step_error)?);
-                self.dp.step(&mut f, &mut t, &mut y, t_end).map_err(step_error)?
+                let mut f = slow_rhs(heli, &self.nodes, t0, t1, &sticks, &wind, shear, Some(&mut last));
+                rk.step(&mut f, &mut t, &mut y, t_end).map_err(step_error)?
             };
-            let mut z1 = z0;
-            let mut a1 = a0;
-            // the blade states the Dormand-Prince step was computed with, at its end
-            let mut z_used = [0.0; N_STATES];
-            interpolate_nodes(&self.nodes, t0, h, t0 + taken, &mut z_used);
-            for pass in 0..2 {
-                // (3)/(5) corrector over the step taken
-                {
-                    let dp = &self.dp;
-                    let dense = |tt: f64, ys: &mut [f64; N_SLOW]| {
-                        let theta = if taken > 0.0 { ((tt - t0) / taken).clamp(0.0, 1.0) } else { 1.0 };
-                        dp.dense(theta, ys);
-                    };
-                    (z1, a1) = run_newmark(&self.heli, &mut self.newmark, &mut self.nodes, t0, taken, substeps(taken), &dense, z0, a0, &sticks, &wind, shear)?;
-                }
-                if pass == 1 { break; }
-                // converged when the corrected blade states agree with the ones the step used
-                // to within the integration tolerance
-                let (rt, at) = (self.params.rel_tol, self.params.abs_tol);
-                let err = (0..2 * N_BLADE).map(|i| (z1[i] - z_used[N_SLOW + i]).abs() / (at + rt * z1[i].abs())).fold(0.0, f64::max);
-                if err <= 1.0 { break; }
-                // (4) the same step again with the corrected blade states
-                y = y0;
-                let mut tt = t0;
-                let heli = &self.heli;
-                let nodes = &self.nodes;
-                let mut f = slow_rhs(heli, nodes, t0, taken, &sticks, &wind, shear);
-                self.dp.set_first_stage(t0, &y0, &k1_0);
-                self.dp.fixed_step(&mut f, &mut tt, &mut y, taken).map_err(step_error)?;
-            }
-            self.t = if (t0 + taken - t_end).abs() <= eps { t_end } else { t0 + taken };
+            self.t = t;
             self.x[..N_SLOW].copy_from_slice(&y);
-            set_blade_part(&mut self.x, &z1);
-            self.blade_acc = a1;
-            // the derivative at the new point: the next step's first stage (its blade states at
-            // the start are exactly z1) and, at t_end, the outputs of refresh
-            let e = self.heli.eval_shear(self.t, &self.x, &sticks, &wind, shear);
-            if finite(&e.dx, self.t).is_ok() {
-                self.dp.set_first_stage(self.t, &self.x[..N_SLOW], &e.dx[..N_SLOW]);
+            if t.to_bits() == t1.to_bits() {
+                // the last stage is f(t1, y1, z1): the next first stage (kept by the integrator
+                // as FSAL) and the outputs
+                set_blade_part(&mut self.x, &z1);
+                if let Some((te, xe, e)) = last {
+                    debug_assert!(te == t && xe == self.x);
+                    self.last_eval = Some(CachedEval { t: te, x: xe, inputs, shear, e });
+                }
             } else {
-                self.dp.invalidate();
+                // shortened by the error control: Newmark again over the step taken, with the
+                // slow states of the dense output
+                let dense = |tt: f64, ys: &mut [f64; N_SLOW]| {
+                    let theta = if taken > 0.0 { ((tt - t0) / taken).clamp(0.0, 1.0) } else { 1.0 };
+                    rk.dense(theta, ys);
+                };
+                (z1, a1) = run_newmark(heli, &mut self.newmark, &mut self.nodes, t0, taken, substeps(taken), &dense, z0, a0, &sticks, &wind, shear)?;
+                set_blade_part(&mut self.x, &z1);
+                let e = heli.eval_shear(self.t, &self.x, &sticks, &wind, shear);
+                if finite(&e.dx, self.t).is_ok() {
+                    rk.set_first_stage(self.t, &self.x[..N_SLOW], &e.dx[..N_SLOW]);
+                } else {
+                    rk.invalidate();
+                }
+                self.last_eval = Some(CachedEval { t: self.t, x: self.x, inputs, shear, e });
             }
-            self.last_eval = Some(CachedEval { t: self.t, x: self.x, inputs: self.inputs, shear, e });
+            self.blade_acc = a1;
         }
         self.t = t_end;
         Ok(())
@@ -592,7 +621,7 @@ impl Simulation {
     pub fn snapshot(&self) -> Snapshot {
         Snapshot {
             time: self.t, requested_time: self.t_requested, state: self.x.to_vec(), blade_acceleration: self.blade_acc.to_vec(), inputs: self.inputs,
-            trim_sticks: self.trim_sticks, proposed_step: self.dp.proposed_step(), error_memory: self.dp.error_memory(),
+            trim_sticks: self.trim_sticks, proposed_step: self.rk.proposed_step(), error_memory: self.rk.error_memory(),
             start_time: self.start_time, initial_state: self.x0.to_vec(), parameters: self.params.clone(),
         }
     }
@@ -610,9 +639,9 @@ impl Simulation {
         self.t = s.time; self.t_requested = s.requested_time; self.x = x; self.blade_acc = a; self.inputs = s.inputs; self.trim_sticks = s.trim_sticks;
         self.start_time = s.start_time; self.x0 = x0;
         self.last_eval = None;
-        self.dp.set_proposed_step(s.proposed_step);
-        self.dp.set_error_memory(s.error_memory);
-        self.dp.invalidate();
+        self.rk.set_proposed_step(s.proposed_step);
+        self.rk.set_error_memory(s.error_memory);
+        self.rk.invalidate();
         self.refresh();
         Ok(())
     }
@@ -624,7 +653,7 @@ impl Simulation {
         p.trim_on_init = false;
         let mut sim = Simulation::new(p, aircraft, s.start_time)?;
         sim.params = s.parameters.clone();
-        if sim.params.integrator == IntegratorKind::NewmarkDormandPrince {
+        if sim.params.integrator == IntegratorKind::NewmarkRungeKutta {
             // the aerodynamic Jacobians of Newmark's implicit matrix at the trimmed start
             let x0: StateVec = s.initial_state.as_slice().try_into().map_err(|_| ModelError::State("initial state length".into()))?;
             sim.x = x0;
@@ -642,8 +671,8 @@ impl Simulation {
         self.x = self.x0;
         self.inputs = Inputs::default();
         self.last_eval = None;
-        self.dp.reset();
-        self.dp.set_proposed_step(0.0);
+        self.rk.reset();
+        self.rk.set_proposed_step(0.0);
         self.init_blade_acceleration();
         self.refresh();
     }
@@ -670,10 +699,12 @@ fn step_error(e: StepError<ModelError>) -> ModelError {
 }
 
 /// Hermite-cubic interpolation of the blade states (z, ż) recorded at `nodes` (uniform sub-steps
-/// over [t0, t0+h]) at time t, written into the blade part of x.
-fn interpolate_nodes(nodes: &[[f64; 2 * N_BLADE]], t0: f64, h: f64, t: f64, x: &mut StateVec) {
+/// over [t0, t1]) at time t, written into the blade part of x; exactly the last node for t ≥ t1.
+fn interpolate_nodes(nodes: &[[f64; 2 * N_BLADE]], t0: f64, t1: f64, t: f64, x: &mut StateVec) {
     let n = nodes.len() - 1;
+    let h = t1 - t0;
     if n == 0 || h <= 0.0 { x[N_SLOW..].copy_from_slice(&nodes[0]); return; }
+    if t >= t1 { x[N_SLOW..].copy_from_slice(&nodes[n]); return; }
     let hs = h / n as f64;
     let s = ((t - t0) / hs).clamp(0.0, n as f64);
     let k = (s as usize).min(n - 1);
@@ -697,15 +728,20 @@ fn interpolate_nodes(nodes: &[[f64; 2 * N_BLADE]], t0: f64, h: f64, t: f64, x: &
     }
 }
 
-/// The right-hand side of the slow states with the blade states interpolated from `nodes`.
-fn slow_rhs<'a>(heli: &'a Helicopter, nodes: &'a [[f64; 2 * N_BLADE]], t0: f64, h: f64, sticks: &'a Sticks, wind: &'a Vector3<f64>, shear: bool)
+/// The right-hand side of the slow states with the blade states interpolated from `nodes`
+/// (recorded over [t0, t1]); the last evaluation (time, full state, evaluation) is kept in `last`
+/// if given.
+#[allow(clippy::too_many_arguments, clippy::type_complexity)]
+fn slow_rhs<'a>(heli: &'a Helicopter, nodes: &'a [[f64; 2 * N_BLADE]], t0: f64, t1: f64, sticks: &'a Sticks, wind: &'a Vector3<f64>, shear: bool,
+                mut last: Option<&'a mut Option<(f64, StateVec, Eval)>>)
     -> impl FnMut(f64, &[f64], &mut [f64]) -> Result<(), ModelError> + 'a {
     move |tt: f64, ys: &[f64], dy: &mut [f64]| {
         let mut x = [0.0; N_STATES];
         x[..N_SLOW].copy_from_slice(ys);
-        interpolate_nodes(nodes, t0, h, tt, &mut x);
+        interpolate_nodes(nodes, t0, t1, tt, &mut x);
         let e = heli.eval_shear(tt, &x, sticks, wind, shear);
         dy.copy_from_slice(&e.dx[..N_SLOW]);
+        if let Some(l) = last.as_deref_mut() { *l = Some((tt, x, e)); }
         finite(&e.dx, tt)
     }
 }

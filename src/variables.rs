@@ -282,7 +282,7 @@ pub const VARIABLES: &[Variable] = &[
     param(WindShearStartTime, 13, "wind_shear_start_time", Real, "s", Start::Real(0.5), Some(0.0), None,
         "time at which the wind shear starts"),
     param(Integrator, 14, "integrator", Integer, "1", Start::Integer(0), Some(0.0), Some(1.0),
-        "time integration: 0 Newmark on the blade modes staggered with adaptive Dormand-Prince, 1 single adaptive Dormand-Prince over all states"),
+        "time integration: 0 Newmark on the blade modes staggered with adaptive Runge-Kutta (Bogacki-Shampine 3(2)) on the rest, 1 single adaptive Dormand-Prince over all states"),
     param(AircraftFile, 15, "aircraft_file", Str, "1", Start::String("uh60a.json"), None, None,
         "aircraft data file (JSON); a relative path is resolved against the FMU's resources directory, an absolute path is used as is"),
     param(NewmarkMaxStep, 16, "newmark_max_step", Real, "s", Start::Real(0.005), Some(1e-4), Some(0.05),

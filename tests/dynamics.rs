@@ -29,9 +29,9 @@ fn staggered_newmark_and_dormand_prince_agree_and_converge() {
     // the paper's case: collective +0.5 in ≈ +5 % of travel at 1 s; 10 s
     let step = Inputs { collective_delta: 5.0, ..Inputs::default() };
     let (t_end, h) = (10.0, 0.01);
-    let nm = run(base(IntegratorKind::NewmarkDormandPrince), h, t_end, 1.0, step);
+    let nm = run(base(IntegratorKind::NewmarkRungeKutta), h, t_end, 1.0, step);
     let dp = run(base(IntegratorKind::DormandPrince), h, t_end, 1.0, step);
-    let nm_f = run(fine(base(IntegratorKind::NewmarkDormandPrince)), h, t_end, 1.0, step);
+    let nm_f = run(fine(base(IntegratorKind::NewmarkRungeKutta)), h, t_end, 1.0, step);
     let dp_f = run(fine(base(IntegratorKind::DormandPrince)), h, t_end, 1.0, step);
     for s in SIGNALS {
         eprintln!("{s}: range {:.4e}; |NM−DP| {:.3e}, fine {:.3e}; |NM−NMfine| {:.3e}; |DP−DPfine| {:.3e}",
@@ -46,9 +46,10 @@ fn staggered_newmark_and_dormand_prince_agree_and_converge() {
         let (dp_conv, sd) = worst(&dp_f, &dp, t_max);
         eprintln!("to {t_max} s, worst |Δ|/range: NM vs DP {coarse:.3e} ({sc}), fine {finer:.3e} ({sf}); NM vs NM fine {nm_conv:.3e} ({sn}); DP vs DP fine {dp_conv:.3e} ({sd})");
         // 2 % of each signal's range: the schemes differ by the Newmark truncation error
-        // (average acceleration, phase error (ωh)²/12 ≈ 1 % per flap cycle at h = 5 ms, on the
-        // fast flap transient only) and by error control at rel_tol 1e-6; the body response is
-        // the integral of many such cycles, which an unstable (diverging) response amplifies
+        // (average acceleration, phase error (ωh)²/12 per flap cycle, ≈ 1 % at h = 5 ms, on the
+        // fast flap transient only; the Newmark step is the Runge-Kutta step there, 1-5 ms) and
+        // by error control at rel_tol 1e-6; the body response is the integral of many such
+        // cycles, which an unstable (diverging) response amplifies
         assert!(coarse < 0.02, "schemes differ by {coarse} of {sc}'s range to {t_max} s");
         // shrinking tolerances (100×) and the Newmark step (4×) brings them together
         assert!(finer < coarse, "no convergence between schemes to {t_max} s: {coarse} → {finer}");
@@ -64,15 +65,18 @@ fn staggered_newmark_and_dormand_prince_agree_and_converge() {
 fn communication_step_does_not_change_the_trajectory() {
     let step = Inputs { collective_delta: 5.0, ..Inputs::default() };
     // The staggered scheme carries a coupling (splitting) error that scales with its
-    // Dormand-Prince step and that the error control does not see: it changes with the
-    // communication step by ≈ 2e-3 of the range at the default rel_tol 1e-6 whatever the Newmark
-    // step (5 or 0.9 ms), and by 2e-5 at rel_tol 1e-9 (smaller DP steps). Asserted: DP, and the
-    // staggered scheme at rel_tol 1e-9; the defaults are reported (and in the ignored test below).
+    // Runge-Kutta step and that the error control does not see (the Newmark step is not
+    // error-controlled). With the earlier scheme (frozen-state predictor, Dormand-Prince) it
+    // changed with the communication step by ≈ 2e-3 of the range at the default rel_tol 1e-6;
+    // with the second-order coupling and the Bogacki-Shampine steps it is < 1e-4 (7e-5 at the
+    // default Newmark step 5 ms, 4e-5 at 0.9 ms; 1.3e-4 at 10 ms, which is why 5 ms stays the
+    // default) and 2e-7 at rel_tol 1e-9. Asserted: DP, the staggered scheme at rel_tol 1e-9 and,
+    // in the next test, at the default tolerances.
     let cases = [
         ("Dormand-Prince", base(IntegratorKind::DormandPrince), true),
-        ("staggered, Newmark 5 ms, rel_tol 1e-9", Parameters { rel_tol: 1e-9, abs_tol: 1e-11, ..base(IntegratorKind::NewmarkDormandPrince) }, true),
-        ("staggered, Newmark 0.9 ms", Parameters { newmark_max_step: 0.0009, ..base(IntegratorKind::NewmarkDormandPrince) }, false),
-        ("staggered, default Newmark 5 ms", base(IntegratorKind::NewmarkDormandPrince), false),
+        ("staggered, default Newmark 5 ms, rel_tol 1e-9", Parameters { rel_tol: 1e-9, abs_tol: 1e-11, ..base(IntegratorKind::NewmarkRungeKutta) }, true),
+        ("staggered, Newmark 0.9 ms", Parameters { newmark_max_step: 0.0009, ..base(IntegratorKind::NewmarkRungeKutta) }, false),
+        ("staggered, default Newmark 5 ms", base(IntegratorKind::NewmarkRungeKutta), false),
     ];
     let mut failures = Vec::new();
     for (integ, p, check) in cases {
@@ -103,7 +107,7 @@ fn communication_step_does_not_change_the_trajectory() {
 #[test]
 fn communication_step_does_not_change_the_staggered_trajectory_at_default_tolerances() {
     let step = Inputs { collective_delta: 5.0, ..Inputs::default() };
-    let runs: Vec<_> = [0.001, 0.01, 0.05].iter().map(|&h| run(base(IntegratorKind::NewmarkDormandPrince), h, 3.0, 0.0, step)).collect();
+    let runs: Vec<_> = [0.001, 0.01, 0.05].iter().map(|&h| run(base(IntegratorKind::NewmarkRungeKutta), h, 3.0, 0.0, step)).collect();
     for k in [0usize, 2] {
         for t in [1.0, 2.0, 3.0] {
             let at = |r: &[(f64, helielastic::simulation::Outputs)]| r.iter().find(|x| (x.0 - t).abs() < 1e-9).unwrap().1;
@@ -156,9 +160,10 @@ fn roundoff_in_the_communication_step_is_harmless() {
 #[test]
 fn roundoff_in_the_communication_step_is_harmless_for_the_staggered_scheme() {
     roundoff_cases(vec![
-        ("staggered, default Newmark step 0.005", base(IntegratorKind::NewmarkDormandPrince)),
-        ("staggered, Newmark step 0.003 (no sub-step flip)", Parameters { newmark_max_step: 0.003, ..base(IntegratorKind::NewmarkDormandPrince) }),
-        ("staggered, rel_tol 1e-9", Parameters { rel_tol: 1e-9, abs_tol: 1e-11, ..base(IntegratorKind::NewmarkDormandPrince) }),
+        ("staggered, default Newmark step 0.005", base(IntegratorKind::NewmarkRungeKutta)),
+        ("staggered, Newmark step 0.01 (one Newmark step per 0.01 s)", Parameters { newmark_max_step: 0.01, ..base(IntegratorKind::NewmarkRungeKutta) }),
+        ("staggered, Newmark step 0.003 (no sub-step flip)", Parameters { newmark_max_step: 0.003, ..base(IntegratorKind::NewmarkRungeKutta) }),
+        ("staggered, rel_tol 1e-9", Parameters { rel_tol: 1e-9, abs_tol: 1e-11, ..base(IntegratorKind::NewmarkRungeKutta) }),
     ]);
 }
 
@@ -166,7 +171,7 @@ fn roundoff_in_the_communication_step_is_harmless_for_the_staggered_scheme() {
 
 #[test]
 fn trim_holds_with_zero_inputs() {
-    for integ in [IntegratorKind::NewmarkDormandPrince, IntegratorKind::DormandPrince] {
+    for integ in [IntegratorKind::NewmarkRungeKutta, IntegratorKind::DormandPrince] {
         let mut sim = Simulation::new(base(integ), &aircraft(), 0.0).unwrap();
         let tr = sim.trim_result().unwrap().clone();
         let o0 = sim.outputs();
@@ -208,7 +213,7 @@ fn same_bits(a: &[f64], b: &[f64]) -> bool { a.iter().zip(b).all(|(x, y)| x.to_b
 
 #[test]
 fn snapshot_restores_bit_identically() {
-    for integ in [IntegratorKind::NewmarkDormandPrince, IntegratorKind::DormandPrince] {
+    for integ in [IntegratorKind::NewmarkRungeKutta, IntegratorKind::DormandPrince] {
         let mut sim = run_to_one_second(integ);
         let snap = sim.snapshot();
         let first = continue_to_two_seconds(&mut sim);
@@ -224,7 +229,7 @@ fn snapshot_restores_bit_identically() {
 
 #[test]
 fn snapshot_bytes_round_trip_exactly() {
-    for integ in [IntegratorKind::NewmarkDormandPrince, IntegratorKind::DormandPrince] {
+    for integ in [IntegratorKind::NewmarkRungeKutta, IntegratorKind::DormandPrince] {
         let mut sim = run_to_one_second(integ);
         let snap = sim.snapshot();
         let first = continue_to_two_seconds(&mut sim);

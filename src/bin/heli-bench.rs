@@ -5,12 +5,17 @@
 //!
 //! ```text
 //! heli-bench rtf  [--integrator 0|1] [--seconds 60] [--step 0.01] [--nr 10] [--nw 20] [--reps 3]
-//!                 [--rigid] [--no-get] [--trace]  real-time factor through the C ABI (fmi2DoStep + fmi2GetReal)
+//!                 [--rigid] [--no-get] [--trace] [--newmark-step S]  real-time factor through the C ABI (fmi2DoStep + fmi2GetReal)
 //! heli-bench grid [--seconds 2] [--reps 1]  cost per 0.01 s step (Simulation::advance) and per
 //!                                           Helicopter::eval for Nr × Nw, with a + b·Nr·Nw fits
 //! heli-bench trim [--reps 10]               trim::trim (Newton) at 100 kt, Nr = 10, Nw = 20
 //! heli-bench outputs [--seconds 10] [--integrator 0] [--collective-delta 0]
 //!                                           all outputs after the flight (a step input at 1 s)
+//! heli-bench accuracy [--seconds 10] [--collective-delta 1] [--integrator 0] [--rel-tol 1e-6]
+//!                 [--abs-tol 1e-8] [--newmark-step 0.005] [--ref-rel-tol 1e-10] [--ref-integrator 1]
+//!                 [--rigid] [--blade-frequency W]
+//!                                           library run against a fine reference (step input at 1 s,
+//!                                           0.01 s communication steps): worst |Δ| / range per output
 //! heli-bench kernel NAME N                  run NAME (loads | eval | dostep | trim | grid-step NR NW)
 //!                                           N times after the set-up, for instruction counting with
 //!                                           valgrind --tool=callgrind (count(N) − count(0)) / N
@@ -64,7 +69,7 @@ impl Args {
 }
 
 fn integrator_kind(i: i32) -> IntegratorKind {
-    if i == 1 { IntegratorKind::DormandPrince } else { IntegratorKind::NewmarkDormandPrince }
+    if i == 1 { IntegratorKind::DormandPrince } else { IntegratorKind::NewmarkRungeKutta }
 }
 
 // ------------------------------------------------------------------------------------ rtf
@@ -78,17 +83,19 @@ fn rtf(a: &Args) {
     let reps: usize = a.get("--reps", 3);
     let get = !a.flag("--no-get");
     let elastic = !a.flag("--rigid");
+    let newmark_step: Option<f64> = a.0.iter().position(|x| x == "--newmark-step").map(|_| a.get("--newmark-step", 0.0));
     let steps = (seconds / h).round() as usize;
     let vrs = output_vrs();
     let mut out = vec![0.0; vrs.len()];
     let (mut cpu, mut wall, mut init) = (Vec::new(), Vec::new(), Vec::new());
     for rep in 0..reps {
-        let params = [
+        let mut params = vec![
             ("Nr", fmu::Val::Int(nr)),
             ("Nw", fmu::Val::Int(nw)),
             ("elastic_blade", fmu::Val::Bool(elastic)),
             ("integrator", fmu::Val::Int(integrator)),
         ];
+        if let Some(s) = newmark_step { params.push(("newmark_max_step", fmu::Val::Real(s))); }
         let (mut f, c_init, _) = timed(|| Fmu::new(&format!("rtf{rep}"), &params));
         init.push(c_init);
         let trace = a.flag("--trace");
@@ -243,7 +250,7 @@ fn trim_bench(a: &Args) {
     let reps: usize = a.get("--reps", 10);
     let nr: i32 = a.get("--nr", 10);
     let nw: i32 = a.get("--nw", 20);
-    let sim = model::trimmed(nr, nw, IntegratorKind::NewmarkDormandPrince);
+    let sim = model::trimmed(nr, nw, IntegratorKind::NewmarkRungeKutta);
     let heli = sim.helicopter();
     let cond = TrimCondition::level(51.44, 1600.2);
     let mut cpu = Vec::new();
@@ -290,6 +297,77 @@ fn outputs(a: &Args) {
     }
 }
 
+// ------------------------------------------------------------------------------------ accuracy
+
+/// Every output at every 0.01 s communication point (by name, from the serialized `Outputs`).
+fn record(p: helielastic::simulation::Parameters, seconds: f64, delta: f64) -> (Vec<String>, Vec<Vec<f64>>) {
+    use helielastic::simulation::{Inputs, Simulation};
+    let mut sim = Simulation::new(p, &helielastic::aircraft::Aircraft::uh60a(), 0.0).expect("simulation");
+    let names: Vec<String> = match serde_json::to_value(sim.outputs()).unwrap() {
+        serde_json::Value::Object(m) => m.keys().cloned().collect(),
+        _ => unreachable!(),
+    };
+    let row = |o: helielastic::simulation::Outputs| -> Vec<f64> {
+        let v = serde_json::to_value(o).unwrap();
+        names.iter().map(|n| v[n].as_f64().unwrap()).collect()
+    };
+    let mut rows = vec![row(sim.outputs())];
+    let steps = (seconds / 0.01).round() as usize;
+    for k in 1..=steps {
+        if k == 101 {
+            sim.set_inputs(Inputs { collective_delta: delta, ..Inputs::default() }).unwrap();
+        }
+        sim.advance(k as f64 * 0.01).expect("advance");
+        rows.push(row(sim.outputs()));
+        if k == 100 || k == steps {
+            eprintln!("  {:?} at {:.2} s: Runge-Kutta {:?}", sim.parameters().integrator, k as f64 * 0.01, sim.integrator_stats());
+        }
+    }
+    (names, rows)
+}
+
+/// The run given by the options against a fine reference: for each output the largest
+/// difference over the run as a fraction of the reference's range over the run.
+fn accuracy(a: &Args) {
+    use helielastic::simulation::Parameters;
+    let seconds: f64 = a.get("--seconds", 10.0);
+    let delta: f64 = a.get("--collective-delta", 1.0);
+    let d = Parameters { elastic_blade: !a.flag("--rigid"), blade_frequency: a.get("--blade-frequency", Parameters::default().blade_frequency), ..Parameters::default() };
+    let p = Parameters {
+        integrator: integrator_kind(a.get("--integrator", 0)),
+        rel_tol: a.get("--rel-tol", d.rel_tol),
+        abs_tol: a.get("--abs-tol", d.abs_tol),
+        newmark_max_step: a.get("--newmark-step", d.newmark_max_step),
+        ..d.clone()
+    };
+    let rrt: f64 = a.get("--ref-rel-tol", 1e-10);
+    let r = Parameters {
+        integrator: integrator_kind(a.get("--ref-integrator", 1)),
+        rel_tol: rrt,
+        abs_tol: a.get("--ref-abs-tol", rrt * 1e-2),
+        newmark_max_step: a.get("--ref-newmark-step", 0.00125),
+        ..d
+    };
+    let ((names, run), c, _) = timed(|| record(p.clone(), seconds, delta));
+    let ((_, reference), cr, _) = timed(|| record(r.clone(), seconds, delta));
+    println!("accuracy: {seconds} s, collective {delta:+} % at 1 s; run {:?} rel_tol {:e} abs_tol {:e} newmark {} ({:.1} us/step); reference {:?} rel_tol {:e} abs_tol {:e} ({:.1} us/step)",
+        p.integrator, p.rel_tol, p.abs_tol, p.newmark_max_step, c / (run.len() - 1) as f64 * 1e6,
+        r.integrator, r.rel_tol, r.abs_tol, cr / (run.len() - 1) as f64 * 1e6);
+    let mut worst = (0.0f64, String::new());
+    let skip = ["collective_pct", "lateral_pct", "longitudinal_pct", "pedal_pct", "theta0_main", "a1c", "b1c", "theta0_tail"];
+    for (j, n) in names.iter().enumerate() {
+        if skip.contains(&n.as_str()) { continue; }
+        let (lo, hi) = reference.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |m, row| (m.0.min(row[j]), m.1.max(row[j])));
+        let range = (hi - lo).max(1e-12);
+        let dmax = run.iter().zip(&reference).map(|(x, y)| (x[j] - y[j]).abs()).fold(0.0, f64::max);
+        let (k_at, _) = run.iter().zip(&reference).enumerate().fold((0, 0.0), |m, (k, (x, y))| if (x[j] - y[j]).abs() > m.1 { (k, (x[j] - y[j]).abs()) } else { m });
+        let rel = dmax / range;
+        println!("  {n:>18}: range {range:11.4e}  max|Δ| {dmax:10.3e}  = {rel:9.3e} of range (at {:.2} s)", k_at as f64 * 0.01);
+        if rel > worst.0 { worst = (rel, n.clone()); }
+    }
+    println!("  worst: {:.3e} of the range of {}", worst.0, worst.1);
+}
+
 // ------------------------------------------------------------------------------------ kernel
 
 /// The operation under test, separated so that a profile names it.
@@ -299,14 +377,14 @@ fn kernel(a: &Args) {
     let n: usize = a.0.get(2).and_then(|v| v.parse().ok()).expect("kernel NAME N");
     match name.as_str() {
         "loads" => {
-            let sim = model::trimmed(10, 20, IntegratorKind::NewmarkDormandPrince);
+            let sim = model::trimmed(10, 20, IntegratorKind::NewmarkRungeKutta);
             let (_, _, call) = model::trimmed_call(&sim);
             for _ in 0..n {
                 black_box(black_box(&call).call(sim.helicopter()));
             }
         }
         "eval" => {
-            let sim = model::trimmed(10, 20, IntegratorKind::NewmarkDormandPrince);
+            let sim = model::trimmed(10, 20, IntegratorKind::NewmarkRungeKutta);
             let (x, s, _) = model::trimmed_call(&sim);
             let w = nalgebra::Vector3::zeros();
             for _ in 0..n {
@@ -324,7 +402,7 @@ fn kernel(a: &Args) {
             black_box(&out);
         }
         "trim" => {
-            let sim = model::trimmed(10, 20, IntegratorKind::NewmarkDormandPrince);
+            let sim = model::trimmed(10, 20, IntegratorKind::NewmarkRungeKutta);
             let cond = TrimCondition::level(51.44, 1600.2);
             for _ in 0..n {
                 black_box(trim::trim(sim.helicopter(), &cond, TrimMethod::Newton).expect("trim"));
@@ -333,7 +411,7 @@ fn kernel(a: &Args) {
         "grid-step" => {
             let nr: i32 = a.0.get(3).and_then(|v| v.parse().ok()).expect("NR");
             let nw: i32 = a.0.get(4).and_then(|v| v.parse().ok()).expect("NW");
-            let mut sim = model::trimmed(nr, nw, IntegratorKind::NewmarkDormandPrince);
+            let mut sim = model::trimmed(nr, nw, IntegratorKind::NewmarkRungeKutta);
             for k in 1..=n {
                 sim.advance(k as f64 * 0.01).expect("advance");
             }
@@ -351,6 +429,7 @@ fn main() {
         Some("trim") => trim_bench(&a),
         Some("kernel") => kernel(&a),
         Some("outputs") => outputs(&a),
+        Some("accuracy") => accuracy(&a),
         _ => {
             eprintln!("usage: heli-bench rtf|grid|trim|kernel ... (see the source's header)");
             std::process::exit(2);
