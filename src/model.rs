@@ -20,7 +20,7 @@
 
 use crate::aircraft::Aircraft;
 use crate::airfoil::Airfoil;
-use crate::atmosphere::{isa, wind_shear_speed, G0};
+use crate::atmosphere::{isa, wind_shear_speed, Air, G0};
 use crate::blade::{self, BladeStructure, FlapMode};
 use crate::controls::{blade_angles, BladeAngles, Sticks};
 use crate::fuselage::{Airframe, AirframeLoads, RotorWash};
@@ -78,6 +78,9 @@ pub struct Helicopter {
     pub fin_blockage: f64,
     pub shear: WindShear,
 }
+
+/// The rotors' part of one evaluation (see [`Helicopter::rotor_part`]).
+struct RotorPart { main: RotorLoads, tail: RotorLoads, angles: BladeAngles, air: Air, v_air: Vector3<f64>, g_b: Vector3<f64>, c_bn: Matrix3<f64> }
 
 /// Everything one evaluation of the model gives: the derivative and the loads behind it.
 #[derive(Debug, Clone, Copy)]
@@ -193,30 +196,11 @@ impl Helicopter {
     /// [`Helicopter::eval`] with the built-in shear switched explicitly (the integrators
     /// stop at its onset and treat it as a discontinuity).
     pub fn eval_shear(&self, t: f64, x: &StateVec, sticks: &Sticks, wind_ext: &Vector3<f64>, shear: bool) -> Eval {
+        let _ = t; // the time enters through the shear switch (and the inputs, held per step)
+        let RotorPart { main, tail, angles, air, v_air, g_b, c_bn } = self.rotor_part(x, sticks, wind_ext, shear);
         let vb = Vector3::new(x[0], x[1], x[2]);
         let rates = Vector3::new(x[3], x[4], x[5]);
-        let (phi, theta, psi) = (x[6], x[7], x[8]);
-        let altitude = -x[11];
-        let c_bn = Self::body_to_ned(phi, theta, psi);
-        let air = isa(altitude);
-        let _ = t; // the time enters through the shear switch (and the inputs, held per step)
-        let wind_b = c_bn.transpose() * (self.shear.wind_ned(shear, altitude) + wind_ext);
-        let v_air = vb - wind_b;
-        let g_b = Vector3::new(-theta.sin(), phi.sin() * theta.cos(), phi.cos() * theta.cos()) * G0;
-        let angles = blade_angles(&self.rigging, sticks);
-
-        let kin = |rotor: &Rotor| RotorKinematics {
-            v_hub: rotor.to_rotor(&(v_air + rates.cross(&rotor.hub))),
-            omega_body: rotor.to_rotor_pseudo(&rates),
-            gravity: rotor.to_rotor(&g_b),
-            density: air.density,
-            speed_of_sound: air.speed_of_sound,
-        };
-        let main = self.main.loads(&kin(&self.main), &PitchInput { theta0: angles.theta0, a1c: angles.a1c, b1c: angles.b1c },
-            &x[ix::FLAP..ix::FLAP + 3], &x[ix::FLAP_D..ix::FLAP_D + 3], &x[ix::LAM..ix::LAM + 3]);
-        let lam_t = [x[ix::LAM_T], 0.0, 0.0];
-        let tail = self.tail.loads(&kin(&self.tail), &PitchInput { theta0: angles.theta0_tail, a1c: 0.0, b1c: 0.0 },
-            &x[ix::FLAP_T..ix::FLAP_T + 3], &x[ix::FLAP_TD..ix::FLAP_TD + 3], &lam_t);
+        let (phi, theta) = (x[6], x[7]);
         let (fm, mm) = self.main.body_loads(&main);
         let (ft, mt) = self.tail.body_loads(&tail);
         let (ft, mt) = (ft * self.fin_blockage, mt * self.fin_blockage);
@@ -259,6 +243,46 @@ impl Helicopter {
             main_hub_moment_body: self.main.frame.transpose() * main.moment * self.main.det,
             airspeed, density: air.density,
         }
+    }
+
+    /// Both rotors' loads at a state (MODEL.md §3-5): the air data, the kinematics of each hub,
+    /// the blade angles from the sticks. Everything of [`Helicopter::eval_shear`] that the blade
+    /// modes' loads depend on.
+    fn rotor_part(&self, x: &StateVec, sticks: &Sticks, wind_ext: &Vector3<f64>, shear: bool) -> RotorPart {
+        let vb = Vector3::new(x[0], x[1], x[2]);
+        let rates = Vector3::new(x[3], x[4], x[5]);
+        let (phi, theta, psi) = (x[6], x[7], x[8]);
+        let altitude = -x[11];
+        let c_bn = Self::body_to_ned(phi, theta, psi);
+        let air = isa(altitude);
+        let wind_b = c_bn.transpose() * (self.shear.wind_ned(shear, altitude) + wind_ext);
+        let v_air = vb - wind_b;
+        let g_b = Vector3::new(-theta.sin(), phi.sin() * theta.cos(), phi.cos() * theta.cos()) * G0;
+        let angles = blade_angles(&self.rigging, sticks);
+        let kin = |rotor: &Rotor| RotorKinematics {
+            v_hub: rotor.to_rotor(&(v_air + rates.cross(&rotor.hub))),
+            omega_body: rotor.to_rotor_pseudo(&rates),
+            gravity: rotor.to_rotor(&g_b),
+            density: air.density,
+            speed_of_sound: air.speed_of_sound,
+        };
+        let main = self.main.loads(&kin(&self.main), &PitchInput { theta0: angles.theta0, a1c: angles.a1c, b1c: angles.b1c },
+            &x[ix::FLAP..ix::FLAP + 3], &x[ix::FLAP_D..ix::FLAP_D + 3], &x[ix::LAM..ix::LAM + 3]);
+        let lam_t = [x[ix::LAM_T], 0.0, 0.0];
+        let tail = self.tail.loads(&kin(&self.tail), &PitchInput { theta0: angles.theta0_tail, a1c: 0.0, b1c: 0.0 },
+            &x[ix::FLAP_T..ix::FLAP_T + 3], &x[ix::FLAP_TD..ix::FLAP_TD + 3], &lam_t);
+        RotorPart { main, tail, angles, air, v_air, g_b, c_bn }
+    }
+
+    /// The generalized flap forces of both rotors at a state, as [`Helicopter::blade_loads`] of
+    /// [`Helicopter::eval_shear`] gives them, without the airframe and the rigid-body equations
+    /// (the Newmark system's load evaluations, MODEL.md §11).
+    pub fn blade_loads_at(&self, x: &StateVec, sticks: &Sticks, wind_ext: &Vector3<f64>, shear: bool) -> [f64; N_BLADE] {
+        let r = self.rotor_part(x, sticks, wind_ext, shear);
+        let mut q = [0.0; N_BLADE];
+        q[..3].copy_from_slice(&r.main.q_modal);
+        q[3..].copy_from_slice(&r.tail.q_modal);
+        q
     }
 
     /// Generalized flap forces of both rotors (Q of main then tail), the load of the Newmark

@@ -763,8 +763,7 @@ fn run_newmark(heli: &Helicopter, nm: &mut Newmark, nodes: &mut Vec<[f64; 2 * N_
         x[..N_SLOW].copy_from_slice(&ys);
         x[N_SLOW..N_SLOW + N_BLADE].copy_from_slice(zq);
         x[N_SLOW + N_BLADE..].copy_from_slice(zv);
-        let e = heli.eval_shear(t, &x, sticks, wind, shear);
-        f.copy_from_slice(&Helicopter::blade_loads(&e));
+        f.copy_from_slice(&heli.blade_loads_at(&x, sticks, wind, shear));
         if f.iter().all(|v| v.is_finite()) { Ok(()) } else { Err(ModelError::Integration(format!("non-finite blade load at t = {t}"))) }
     };
     for k in 0..n_sub {
