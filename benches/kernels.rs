@@ -22,7 +22,7 @@ use helielastic::trim::{self, TrimCondition, TrimMethod};
 use std::hint::black_box;
 
 fn rotor_and_eval(c: &mut Criterion) {
-    let sim = model::trimmed(10, 20, IntegratorKind::NewmarkRungeKutta);
+    let sim = model::trimmed(10, 20, IntegratorKind::NewmarkDormandPrince);
     let (x, sticks, call) = model::trimmed_call(&sim);
     let heli = sim.helicopter();
     c.bench_function("rotor_loads", |b| b.iter(|| black_box(black_box(&call).call(heli))));
@@ -59,7 +59,7 @@ fn do_step(c: &mut Criterion) {
 }
 
 fn trim_newton(c: &mut Criterion) {
-    let sim = model::trimmed(10, 20, IntegratorKind::NewmarkRungeKutta);
+    let sim = model::trimmed(10, 20, IntegratorKind::NewmarkDormandPrince);
     let cond = TrimCondition::level(51.44, 1600.2);
     c.bench_function("trim_newton_100kt", |b| {
         b.iter(|| black_box(trim::trim(sim.helicopter(), black_box(&cond), TrimMethod::Newton).expect("trim")))

@@ -1168,6 +1168,46 @@ impl BogackiShampine {
 // Dense LU (partial pivoting), no allocation
 // ---------------------------------------------------------------------------------------------
 
+/// What the staggered Newmark / Runge-Kutta scheme of the simulation uses of an embedded
+/// Runge-Kutta pair (MODEL.md §11): one adaptive step, its dense output, and the first stage
+/// (FSAL) handed over from outside. Implemented by [`DormandPrince`] and [`BogackiShampine`]
+/// with their inherent methods of the same names.
+pub trait EmbeddedPair {
+    /// One adaptive step from `t` towards `t_end` (see `DormandPrince::step`).
+    fn step<E, F: FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>>(&mut self, f: &mut F, t: &mut f64, y: &mut [f64], t_end: f64) -> Result<f64, StepError<E>>;
+    /// Dense output at `θ ∈ [0, 1]` of the last step.
+    fn dense(&self, theta: f64, out: &mut [f64]);
+    /// The first-stage derivative at (t, y), evaluated unless already known.
+    fn first_stage<E, F: FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>>(&mut self, f: &mut F, t: f64, y: &[f64]) -> Result<&[f64], StepError<E>>;
+    /// Hand over the derivative `k1 = f(t, y)` as the next first stage.
+    fn set_first_stage(&mut self, t: f64, y: &[f64], k1: &[f64]);
+    /// Forget the first stage.
+    fn invalidate(&mut self);
+    /// The next step size tried, 0 if none.
+    fn proposed_step(&self) -> f64;
+    /// Set the next step size tried.
+    fn set_proposed_step(&mut self, h: f64);
+    /// The largest step size.
+    fn max_step(&self) -> f64;
+}
+
+macro_rules! embedded_pair {
+    ($t:ty) => {
+        impl EmbeddedPair for $t {
+            fn step<E, F: FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>>(&mut self, f: &mut F, t: &mut f64, y: &mut [f64], t_end: f64) -> Result<f64, StepError<E>> { <$t>::step(self, f, t, y, t_end) }
+            fn dense(&self, theta: f64, out: &mut [f64]) { <$t>::dense(self, theta, out) }
+            fn first_stage<E, F: FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>>(&mut self, f: &mut F, t: f64, y: &[f64]) -> Result<&[f64], StepError<E>> { <$t>::first_stage(self, f, t, y) }
+            fn set_first_stage(&mut self, t: f64, y: &[f64], k1: &[f64]) { <$t>::set_first_stage(self, t, y, k1) }
+            fn invalidate(&mut self) { <$t>::invalidate(self) }
+            fn proposed_step(&self) -> f64 { <$t>::proposed_step(self) }
+            fn set_proposed_step(&mut self, h: f64) { <$t>::set_proposed_step(self, h) }
+            fn max_step(&self) -> f64 { self.h_max }
+        }
+    };
+}
+embedded_pair!(DormandPrince);
+embedded_pair!(BogackiShampine);
+
 /// In-place LU factorisation with partial pivoting of the row-major `n×n` matrix `a`.
 /// Returns `false` if the matrix is (numerically) singular or not finite.
 fn lu_factor(a: &mut [f64], piv: &mut [usize], n: usize) -> bool {

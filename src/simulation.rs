@@ -5,7 +5,7 @@
 //! (MODEL.md §10) and the integrators (MODEL.md §11). It knows nothing of FMI.
 
 use crate::controls::Sticks;
-use crate::integrate::{BogackiShampine, DormandPrince, DpStats, Newmark, StepError};
+use crate::integrate::{BogackiShampine, DormandPrince, DpStats, EmbeddedPair, Newmark, StepError};
 use crate::model::{ix, Eval, Helicopter, StateVec, N_BLADE, N_SLOW, N_STATES};
 use crate::trim::{self, TrimCondition, TrimMethod};
 use nalgebra::Vector3;
@@ -54,13 +54,20 @@ impl std::error::Error for ModelError {}
 /// Which time integration scheme [`Simulation::advance`] uses (MODEL.md §11).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum IntegratorKind {
-    /// Newmark-β on the blade modal coordinates, staggered with the adaptive Bogacki-Shampine
-    /// 3(2) Runge-Kutta pair on the rest (FMU `integrator = 0`). (Serialized states of earlier
-    /// versions name it `NewmarkDormandPrince`.)
-    #[serde(alias = "NewmarkDormandPrince")]
-    NewmarkRungeKutta,
+    /// Newmark-β on the blade modal coordinates, staggered with the adaptive Dormand-Prince
+    /// 5(4) Runge-Kutta pair on the rest (FMU `integrator = 0`, the default).
+    NewmarkDormandPrince,
     /// One adaptive Dormand-Prince 5(4) over all states (FMU `integrator = 1`), the reference.
     DormandPrince,
+    /// The staggered scheme of `NewmarkDormandPrince` with the cheaper Bogacki-Shampine 3(2)
+    /// pair on the slow states (FMU `integrator = 2`): three model evaluations per step instead
+    /// of six, for hardware-in-the-loop rates.
+    NewmarkBogackiShampine,
+}
+
+impl IntegratorKind {
+    /// Whether the blade modes are integrated by Newmark (the staggered schemes).
+    pub fn staggered(self) -> bool { self != IntegratorKind::DormandPrince }
 }
 
 /// The model's parameters, SI units. Names follow the FMU's variables.
@@ -118,7 +125,7 @@ impl Default for Parameters {
             wind_shear_w20: 0.0,
             wind_shear_z0: 0.61,
             wind_shear_start_time: 0.5,
-            integrator: IntegratorKind::NewmarkRungeKutta,
+            integrator: IntegratorKind::NewmarkDormandPrince,
             rel_tol: 1e-6,
             abs_tol: 1e-8,
             newmark_max_step: 0.005,
@@ -232,6 +239,13 @@ pub struct Snapshot {
     pub start_time: f64,
     pub initial_state: Vec<f64>,
     pub parameters: Parameters,
+    /// The staggered schemes' slow-state derivative at the start of the last step and that
+    /// step's start time (the curvature of their predictor), if any.
+    #[serde(default)]
+    pub previous_first_stage: Option<(f64, Vec<f64>)>,
+    /// Integrator 2's linearised-load defect at the end of the last step and that step's length.
+    #[serde(default)]
+    pub previous_defect: Option<(f64, Vec<f64>)>,
 }
 
 const SNAPSHOT_MAGIC: &[u8] = b"HeliElastic state\n";
@@ -313,7 +327,20 @@ pub struct Simulation {
     trim_info: Option<trim::Trim>,
     /// The last evaluation at the end of an integration step (see [`CachedEval`]).
     last_eval: Option<CachedEval>,
+    /// The blade loads' Jacobians at the start state (the staggered schemes' linearised loads).
+    load_jac: LoadJacobians,
+    /// The slow-state derivative at the start of the last staggered step and its time (`None`
+    /// after a change of inputs, a restart or the shear onset).
+    prev_k1: Option<(f64, [f64; N_SLOW])>,
+    /// The linearised loads' error at the end of the last staggered step of integrator 2 (true
+    /// minus linearised generalized loads) and that step's length.
+    prev_defect: Option<(f64, [f64; N_BLADE])>,
 }
+
+/// `∂Q/∂z`, `∂Q/∂ż` (N_BLADE × N_BLADE) and `∂Q/∂y` (N_BLADE × N_SLOW, y the slow states) of the
+/// generalized blade loads Q, row-major, by finite differences at the start state.
+#[derive(Debug, Clone)]
+struct LoadJacobians { kx: [f64; N_BLADE * N_BLADE], cx: [f64; N_BLADE * N_BLADE], fy: [f64; N_BLADE * N_SLOW] }
 
 impl Simulation {
     /// Build the model, trim it if asked (MODEL.md §10) and start at `start_time`.
@@ -328,32 +355,34 @@ impl Simulation {
         } else {
             (trim::untrimmed_state(&heli, &cond), Sticks::centred(), None)
         };
-        let n = match params.integrator { IntegratorKind::DormandPrince => N_STATES, IntegratorKind::NewmarkRungeKutta => N_SLOW };
+        let n = if params.integrator.staggered() { N_SLOW } else { N_STATES };
         let h_max = (params.newmark_max_step * MAX_SUBSTEPS as f64).min(0.1);
         let rk = match params.integrator {
-            IntegratorKind::DormandPrince => {
+            IntegratorKind::DormandPrince | IntegratorKind::NewmarkDormandPrince => {
                 let mut dp = DormandPrince::new(n, params.rel_tol, params.abs_tol);
                 dp.h_max = h_max;
                 Rk::Dp(dp)
             }
-            IntegratorKind::NewmarkRungeKutta => {
+            IntegratorKind::NewmarkBogackiShampine => {
                 let mut bs = BogackiShampine::new(n, params.rel_tol, params.abs_tol);
                 bs.h_max = h_max;
                 Rk::Bs(bs)
             }
         };
         let mut newmark = Newmark::new(N_BLADE);
-        // with the aerodynamic stiffness and damping folded into the implicit matrix (see
-        // set_load_jacobians) one load evaluation per sub-step is the linearised step of
-        // MODEL.md §11; the staggered iteration below corrects what that leaves
+        // the loads are linearised within the step (LinearLoads): the implicit matrix holds
+        // their stiffness and damping, and one solve per sub-step is exact for them
         newmark.max_iter = 1;
         let (m, c, k) = heli.blade_matrices();
         newmark.set_matrices(&m, &c, &k);
         let mut sim = Simulation {
             params, heli, t: quantize_time(start_time), t_requested: start_time, x: x0, blade_acc: [0.0; N_BLADE], inputs: Inputs::default(), trim_sticks,
             rk, newmark, start_time, x0, outputs: Outputs::default(), nodes: Vec::with_capacity(MAX_SUBSTEPS + 1), trim_info, last_eval: None,
+            load_jac: LoadJacobians { kx: [0.0; N_BLADE * N_BLADE], cx: [0.0; N_BLADE * N_BLADE], fy: [0.0; N_BLADE * N_SLOW] },
+            prev_k1: None,
+            prev_defect: None,
         };
-        if sim.params.integrator == IntegratorKind::NewmarkRungeKutta {
+        if sim.params.integrator.staggered() {
             sim.set_load_jacobians();
         }
         sim.init_blade_acceleration();
@@ -361,25 +390,30 @@ impl Simulation {
         Ok(sim)
     }
 
-    /// The aerodynamic stiffness and damping of the flap system at the start state, by finite
-    /// differences, folded into Newmark's implicit matrix so its load iteration converges in
-    /// a few passes (MODEL.md §11: the coupling "linearised within the step").
+    /// The blade loads' Jacobians at the start state by forward differences (MODEL.md §11: the
+    /// coupling "linearised within the step"): the aerodynamic stiffness and damping of the flap
+    /// system go into Newmark's implicit matrix, and with the slow states' columns they make
+    /// the linearised loads of [`LinearLoads`].
     fn set_load_jacobians(&mut self) {
         let sticks = self.sticks();
         let wind = self.wind_ext();
-        let base = Helicopter::blade_loads(&self.heli.eval(self.t, &self.x, &sticks, &wind));
-        let mut kx = [0.0; 36];
-        let mut cx = [0.0; 36];
+        let shear = self.heli.shear_on(self.t);
+        let base = self.heli.blade_loads_at(&self.x, &sticks, &wind, shear);
+        let column = |slot: usize, out: &mut [f64], stride: usize, col: usize, scale: f64| {
+            let mut xp = self.x;
+            let d = 1e-6 * (1.0 + xp[slot].abs()) * scale;
+            xp[slot] += d;
+            let q = self.heli.blade_loads_at(&xp, &sticks, &wind, shear);
+            for i in 0..N_BLADE { out[i * stride + col] = (q[i] - base[i]) / d; }
+        };
+        let mut jac = LoadJacobians { kx: [0.0; N_BLADE * N_BLADE], cx: [0.0; N_BLADE * N_BLADE], fy: [0.0; N_BLADE * N_SLOW] };
         for j in 0..N_BLADE {
-            for (slot, out) in [(ix::FLAP + j, &mut kx), (ix::FLAP_D + j, &mut cx)] {
-                let mut xp = self.x;
-                let d = 1e-6 * (1.0 + xp[slot].abs()) * if slot >= ix::FLAP_D { 10.0 } else { 1.0 };
-                xp[slot] += d;
-                let q = Helicopter::blade_loads(&self.heli.eval(self.t, &xp, &sticks, &wind));
-                for i in 0..N_BLADE { out[i * N_BLADE + j] = (q[i] - base[i]) / d; }
-            }
+            column(ix::FLAP + j, &mut jac.kx, N_BLADE, j, 1.0);
+            column(ix::FLAP_D + j, &mut jac.cx, N_BLADE, j, 10.0);
         }
-        self.newmark.set_load_jacobians(&kx, &cx);
+        for j in 0..N_SLOW { column(j, &mut jac.fy, N_SLOW, j, 1.0); }
+        self.newmark.set_load_jacobians(&jac.kx, &jac.cx);
+        self.load_jac = jac;
     }
 
     /// The blade accelerations consistent with the current state (Newmark's starting value).
@@ -390,8 +424,9 @@ impl Simulation {
 
     fn init_blade_acceleration_shear(&mut self, shear: bool) {
         let e = self.heli.eval_shear(self.t, &self.x, &self.sticks(), &self.wind_ext(), shear);
-        self.blade_acc[..3].copy_from_slice(&e.dx[ix::FLAP_D..ix::FLAP_D + 3]);
-        self.blade_acc[3..].copy_from_slice(&e.dx[ix::FLAP_TD..ix::FLAP_TD + 3]);
+        self.blade_acc = blade_acceleration(&e);
+        // the same evaluation serves the outputs and the next step's first stage
+        self.last_eval = Some(CachedEval { t: self.t, x: self.x, inputs: self.inputs, shear, e });
     }
 
     pub fn parameters(&self) -> &Parameters { &self.params }
@@ -416,6 +451,8 @@ impl Simulation {
         if inputs != self.inputs {
             self.inputs = inputs;
             self.rk.invalidate();
+            self.prev_k1 = None;
+            self.prev_defect = None;
             // the flap accelerations jump with the blade pitch: Newmark restarts from them
             self.init_blade_acceleration();
             self.refresh();
@@ -444,12 +481,12 @@ impl Simulation {
         if t_end < self.t - 1e-12 * self.t.abs().max(1.0) {
             return Err(ModelError::Integration(format!("cannot integrate backwards from t = {} to {t_end}", self.t)));
         }
-        let saved = (self.t, self.x, self.blade_acc, self.rk.proposed_step(), self.rk.error_memory());
+        let saved = (self.t, self.x, self.blade_acc, self.rk.proposed_step(), self.rk.error_memory(), self.prev_k1, self.prev_defect);
         let result = self.advance_segments(t_end);
         match result {
             Ok(()) => { self.t_requested = t_requested; self.refresh(); Ok(()) }
             Err(e) => {
-                self.t = saved.0; self.x = saved.1; self.blade_acc = saved.2;
+                self.t = saved.0; self.x = saved.1; self.blade_acc = saved.2; self.prev_k1 = saved.5; self.prev_defect = saved.6;
                 self.rk.set_proposed_step(saved.3); self.rk.set_error_memory(saved.4);
                 self.rk.invalidate();
                 self.last_eval = None;
@@ -466,6 +503,8 @@ impl Simulation {
         if has_shear && self.t < onset && t_end > onset {
             self.advance_segment(onset, false)?;
             self.rk.invalidate();
+            self.prev_k1 = None;
+            self.prev_defect = None;
             self.init_blade_acceleration_shear(true);
             self.advance_segment(t_end, true)
         } else {
@@ -477,7 +516,7 @@ impl Simulation {
     fn advance_segment(&mut self, t_end: f64, shear: bool) -> Result<(), ModelError> {
         match self.params.integrator {
             IntegratorKind::DormandPrince => self.advance_dp(t_end, shear),
-            IntegratorKind::NewmarkRungeKutta => self.advance_staggered(t_end, shear),
+            IntegratorKind::NewmarkDormandPrince | IntegratorKind::NewmarkBogackiShampine => self.advance_staggered(t_end, shear),
         }
     }
 
@@ -502,98 +541,36 @@ impl Simulation {
         r
     }
 
-    /// The staggered scheme (MODEL.md §11). Per Runge-Kutta step `[t0, t1]` on the slow states:
-    /// (1) Newmark advances the blade states over the step with the slow states extrapolated
-    /// linearly, `y(t) ≈ y0 + (t − t0) f(t0, y0, z0)` (the first stage, already known), which
-    /// makes the coupling consistent to second order, the order of Newmark; (2) Bogacki-Shampine
-    /// takes its adaptive step with the blade states interpolated (Hermite) from that
-    /// trajectory. Its last stage, at `(t1, y1)` with exactly the blade states `z1` at the end,
-    /// is the derivative at the new point: the next step's first stage and the outputs'
-    /// evaluation. When the error control shortens the step below the Newmark span (a
-    /// rejection), Newmark is rerun over the step taken with the slow states of the dense
-    /// output, and the derivative at the new point is evaluated afresh.
+    /// The staggered scheme (MODEL.md §11), per step of the adaptive Runge-Kutta pair on the
+    /// slow states y (Dormand-Prince 5(4), or Bogacki-Shampine 3(2) for integrator 2):
+    /// (1) Newmark-β integrates the blade modes z over the step with the generalized loads
+    /// linearised about the step's start, `Q ≈ Q0 + ∂Q/∂z Δz + ∂Q/∂ż Δż + ∂Q/∂y Δy`, the slow
+    /// states extrapolated along their first-stage derivative (no model evaluation: Q0 comes
+    /// from the evaluation that ended the last step); (2) the adaptive step on y with z
+    /// interpolated from that trajectory; its last stage is the model at the new point with
+    /// exactly the new blade states, so it gives the true loads and blade accelerations there
+    /// (Newmark's next start), the next first stage (FSAL) and the outputs. When the error
+    /// control shortens the step, Newmark runs again over the step taken along the dense
+    /// output, and the new point is evaluated.
     fn advance_staggered(&mut self, t_end: f64, shear: bool) -> Result<(), ModelError> {
-        let eps = 1e-12 * t_end.abs().max(1.0);
         let sticks = self.sticks();
         let wind = self.wind_ext();
-        let inputs = self.inputs;
-        let max_sub = self.params.newmark_max_step;
-        // sub-steps of at most newmark_max_step (1 + 1e-6): the factor keeps the 2⁻³⁰ s time grid
-        // (1e-7 of a 0.01 s step) and ulp-level changes of h from changing their number
-        let substeps = |h: f64| ((h / max_sub * (1.0 - 1e-6)).ceil() as usize).clamp(1, MAX_SUBSTEPS);
-        let Rk::Bs(rk) = &mut self.rk else { unreachable!("the staggered scheme runs Bogacki-Shampine") };
-        let heli = &self.heli;
-        while t_end - self.t > eps {
-            let mut h = rk.proposed_step();
-            if !(h > 0.0) { h = max_sub * 4.0; }
-            h = h.min(rk.h_max);
-            // the step the Runge-Kutta step will try (its proposal and landing rule: no sliver
-            // below 1 % of a step)
-            rk.set_proposed_step(h);
-            let t0 = self.t;
-            let t1 = if 1.01 * h >= t_end - t0 { t_end } else { t0 + h };
-            let y0: [f64; N_SLOW] = self.x[..N_SLOW].try_into().unwrap();
-            let (z0, a0) = (blade_part(&self.x), self.blade_acc);
-            // the first stage f(t0, y0) with the blade states z0 (the FSAL stage of the last step)
-            let mut k1 = [0.0; N_SLOW];
-            self.nodes.clear();
-            self.nodes.push(z0);
-            {
-                let mut f = slow_rhs(heli, &self.nodes, t0, t0, &sticks, &wind, shear, None);
-                k1.copy_from_slice(rk.first_stage(&mut f, t0, &y0).map_err(step_error)?);
-            }
-            // (1) Newmark over [t0, t1] with the slow states extrapolated linearly
-            let extrapolated = |tt: f64, ys: &mut [f64; N_SLOW]| {
-                let d = tt - t0;
-                for i in 0..N_SLOW { ys[i] = y0[i] + d * k1[i]; }
-            };
-            let (mut z1, mut a1) = run_newmark(heli, &mut self.newmark, &mut self.nodes, t0, t1 - t0, substeps(t1 - t0), &extrapolated, z0, a0, &sticks, &wind, shear)?;
-            // (2) the adaptive step on the slow states
-            let mut y = y0;
-            let mut t = t0;
-            let mut last: Option<(f64, StateVec, Eval)> = None;
-            let taken = {
-                let mut f = slow_rhs(heli, &self.nodes, t0, t1, &sticks, &wind, shear, Some(&mut last));
-                rk.step(&mut f, &mut t, &mut y, t_end).map_err(step_error)?
-            };
-            self.t = t;
-            self.x[..N_SLOW].copy_from_slice(&y);
-            if t.to_bits() == t1.to_bits() {
-                // the last stage is f(t1, y1, z1): the next first stage (kept by the integrator
-                // as FSAL) and the outputs
-                set_blade_part(&mut self.x, &z1);
-                if let Some((te, xe, e)) = last {
-                    debug_assert!(te == t && xe == self.x);
-                    self.last_eval = Some(CachedEval { t: te, x: xe, inputs, shear, e });
-                }
-            } else {
-                // shortened by the error control: Newmark again over the step taken, with the
-                // slow states of the dense output
-                let dense = |tt: f64, ys: &mut [f64; N_SLOW]| {
-                    let theta = if taken > 0.0 { ((tt - t0) / taken).clamp(0.0, 1.0) } else { 1.0 };
-                    rk.dense(theta, ys);
-                };
-                (z1, a1) = run_newmark(heli, &mut self.newmark, &mut self.nodes, t0, taken, substeps(taken), &dense, z0, a0, &sticks, &wind, shear)?;
-                set_blade_part(&mut self.x, &z1);
-                let e = heli.eval_shear(self.t, &self.x, &sticks, &wind, shear);
-                if finite(&e.dx, self.t).is_ok() {
-                    rk.set_first_stage(self.t, &self.x[..N_SLOW], &e.dx[..N_SLOW]);
-                } else {
-                    rk.invalidate();
-                }
-                self.last_eval = Some(CachedEval { t: self.t, x: self.x, inputs, shear, e });
-            }
-            self.blade_acc = a1;
+        let mut st = Staggered {
+            heli: &self.heli, newmark: &mut self.newmark, nodes: &mut self.nodes, t: &mut self.t, x: &mut self.x,
+            blade_acc: &mut self.blade_acc, last_eval: &mut self.last_eval, jac: &self.load_jac, prev_k1: &mut self.prev_k1, prev_defect: &mut self.prev_defect,
+            inputs: self.inputs, sticks, wind, shear, max_sub: self.params.newmark_max_step,
+        };
+        match &mut self.rk {
+            Rk::Dp(rk) => st.run_iterated(rk, t_end),
+            Rk::Bs(rk) => st.run(rk, t_end),
         }
-        self.t = t_end;
-        Ok(())
     }
 
     /// Recompute the outputs at the current time and state.
     fn refresh(&mut self) {
         let sticks = self.sticks();
         let shear = self.heli.shear_on(self.t);
-        let e = match self.last_eval.take() {
+        let e = match self.last_eval.as_ref() {
             Some(c) if c.matches(self.t, &self.x, &self.inputs, shear) => c.e,
             _ => self.heli.eval_shear(self.t, &self.x, &sticks, &self.wind_ext(), shear),
         };
@@ -623,6 +600,8 @@ impl Simulation {
             time: self.t, requested_time: self.t_requested, state: self.x.to_vec(), blade_acceleration: self.blade_acc.to_vec(), inputs: self.inputs,
             trim_sticks: self.trim_sticks, proposed_step: self.rk.proposed_step(), error_memory: self.rk.error_memory(),
             start_time: self.start_time, initial_state: self.x0.to_vec(), parameters: self.params.clone(),
+            previous_first_stage: self.prev_k1.map(|(t, k)| (t, k.to_vec())),
+            previous_defect: self.prev_defect.map(|(h, d)| (h, d.to_vec())),
         }
     }
 
@@ -636,7 +615,21 @@ impl Simulation {
         let x0: StateVec = s.initial_state.as_slice().try_into().map_err(|_| ModelError::State("initial state length".into()))?;
         if !x.iter().chain(&a).all(|v| v.is_finite()) { return Err(ModelError::State("state holds non-finite values".into())); }
         s.inputs.check()?;
+        fn history<const N: usize>(v: &Option<(f64, Vec<f64>)>, what: &str) -> Result<Option<(f64, [f64; N])>, ModelError> {
+            match v {
+                None => Ok(None),
+                Some((t, k)) => {
+                    let k: [f64; N] = k.as_slice().try_into().map_err(|_| ModelError::State(format!("{what} length")))?;
+                    if !t.is_finite() || !k.iter().all(|v| v.is_finite()) { return Err(ModelError::State("state holds non-finite values".into())); }
+                    Ok(Some((*t, k)))
+                }
+            }
+        }
+        let prev_k1 = history::<N_SLOW>(&s.previous_first_stage, "previous first stage")?;
+        let prev_defect = history::<N_BLADE>(&s.previous_defect, "previous defect")?;
         self.t = s.time; self.t_requested = s.requested_time; self.x = x; self.blade_acc = a; self.inputs = s.inputs; self.trim_sticks = s.trim_sticks;
+        self.prev_k1 = prev_k1;
+        self.prev_defect = prev_defect;
         self.start_time = s.start_time; self.x0 = x0;
         self.last_eval = None;
         self.rk.set_proposed_step(s.proposed_step);
@@ -653,7 +646,7 @@ impl Simulation {
         p.trim_on_init = false;
         let mut sim = Simulation::new(p, aircraft, s.start_time)?;
         sim.params = s.parameters.clone();
-        if sim.params.integrator == IntegratorKind::NewmarkRungeKutta {
+        if sim.params.integrator.staggered() {
             // the aerodynamic Jacobians of Newmark's implicit matrix at the trimmed start
             let x0: StateVec = s.initial_state.as_slice().try_into().map_err(|_| ModelError::State("initial state length".into()))?;
             sim.x = x0;
@@ -671,11 +664,254 @@ impl Simulation {
         self.x = self.x0;
         self.inputs = Inputs::default();
         self.last_eval = None;
+        self.prev_k1 = None;
+        self.prev_defect = None;
         self.rk.reset();
         self.rk.set_proposed_step(0.0);
         self.init_blade_acceleration();
         self.refresh();
     }
+}
+
+/// The parts of a [`Simulation`] the staggered scheme works on (see
+/// [`Simulation::advance_staggered`]).
+struct Staggered<'a> {
+    heli: &'a Helicopter,
+    newmark: &'a mut Newmark,
+    nodes: &'a mut Vec<[f64; 2 * N_BLADE]>,
+    t: &'a mut f64,
+    x: &'a mut StateVec,
+    blade_acc: &'a mut [f64; N_BLADE],
+    last_eval: &'a mut Option<CachedEval>,
+    jac: &'a LoadJacobians,
+    prev_k1: &'a mut Option<(f64, [f64; N_SLOW])>,
+    prev_defect: &'a mut Option<(f64, [f64; N_BLADE])>,
+    inputs: Inputs,
+    sticks: Sticks,
+    wind: Vector3<f64>,
+    shear: bool,
+    max_sub: f64,
+}
+
+impl Staggered<'_> {
+    /// The iterated staggered scheme of integrator 0 (MODEL.md §11), per Dormand-Prince step:
+    /// (1) Newmark predicts the blade states over the step with the slow states frozen; (2)
+    /// Dormand-Prince takes its adaptive step with the blade states interpolated from that
+    /// prediction; (3) Newmark corrects the blade states over the step taken, with the slow
+    /// states from the dense output; (4) Dormand-Prince repeats that step (same size) with the
+    /// corrected blade states, and (5) Newmark corrects once more; (4)-(5) are skipped when the
+    /// corrected blade states already agree with the ones the step used within the
+    /// tolerances. Newmark's loads are the model's (one evaluation of both rotors per
+    /// sub-step, the aerodynamic stiffness and damping in its implicit matrix).
+    fn run_iterated(&mut self, dp: &mut DormandPrince, t_end: f64) -> Result<(), ModelError> {
+        let eps = 1e-12 * t_end.abs().max(1.0);
+        let max_sub = self.max_sub;
+        let substeps = |h: f64| ((h / max_sub * (1.0 - 1e-6)).ceil() as usize).clamp(1, MAX_SUBSTEPS);
+        let (heli, sticks, wind, shear, inputs) = (self.heli, self.sticks, self.wind, self.shear, self.inputs);
+        let loads = NewmarkLoads::Model { heli, sticks: &sticks, wind: &wind, shear };
+        while t_end - *self.t > eps {
+            let mut h = dp.proposed_step();
+            if !(h > 0.0) { h = (max_sub * 4.0).min(dp.h_max); }
+            h = h.min(dp.h_max);
+            // the same landing rule as the Dormand-Prince step (no sliver below 1 % of a step)
+            if *self.t + h * 1.01 >= t_end { h = t_end - *self.t; }
+            let t0 = *self.t;
+            let y0: [f64; N_SLOW] = self.x[..N_SLOW].try_into().unwrap();
+            let (z0, a0) = (blade_part(self.x), *self.blade_acc);
+            // the first stage from the evaluation that ended the last step (or set the inputs)
+            if let Some(c) = self.last_eval.as_ref() {
+                if c.matches(t0, self.x, &inputs, shear) && finite(&c.e.dx, t0).is_ok() { dp.set_first_stage(t0, &y0, &c.e.dx[..N_SLOW]); }
+            }
+            // (1) predictor
+            let frozen = |_: f64, y: &mut [f64; N_SLOW]| { *y = y0; };
+            run_newmark(self.newmark, self.nodes, t0, h, substeps(h), &frozen, z0, a0, &loads)?;
+            // (2) Dormand-Prince, adaptive, on the slow states; f(t0, y0) with the blade states
+            // z0 is kept for the repetition (4)
+            let mut y = y0;
+            let mut t = t0;
+            let mut k1_0 = [0.0; N_SLOW];
+            let taken = {
+                let mut f = slow_rhs(heli, self.nodes, t0, t0 + h, &sticks, &wind, shear, None);
+                k1_0.copy_from_slice(dp.first_stage(&mut f, t0, &y0).map_err(step_error)?);
+                dp.step(&mut f, &mut t, &mut y, t_end).map_err(step_error)?
+            };
+            let mut z1 = z0;
+            let mut a1 = a0;
+            // the blade states the Dormand-Prince step was computed with, at its end
+            let mut z_used = [0.0; N_STATES];
+            interpolate_nodes(self.nodes, t0, t0 + h, t0 + taken, &mut z_used);
+            for pass in 0..2 {
+                // (3)/(5) corrector over the step taken
+                {
+                    let dense = |tt: f64, ys: &mut [f64; N_SLOW]| {
+                        let theta = if taken > 0.0 { ((tt - t0) / taken).clamp(0.0, 1.0) } else { 1.0 };
+                        dp.dense(theta, ys);
+                    };
+                    (z1, a1) = run_newmark(self.newmark, self.nodes, t0, taken, substeps(taken), &dense, z0, a0, &loads)?;
+                }
+                if pass == 1 { break; }
+                // converged when the corrected blade states agree with the ones the step used
+                let (rt, at) = (dp.rtol, dp.atol);
+                let err = (0..2 * N_BLADE).map(|i| (z1[i] - z_used[N_SLOW + i]).abs() / (at + rt * z1[i].abs())).fold(0.0, f64::max);
+                if err <= 1.0 { break; }
+                // (4) the same step again with the corrected blade states
+                y = y0;
+                let mut tt = t0;
+                let mut f = slow_rhs(heli, self.nodes, t0, t0 + taken, &sticks, &wind, shear, None);
+                dp.set_first_stage(t0, &y0, &k1_0);
+                dp.fixed_step(&mut f, &mut tt, &mut y, taken).map_err(step_error)?;
+            }
+            *self.t = if (t0 + taken - t_end).abs() <= eps { t_end } else { t0 + taken };
+            self.x[..N_SLOW].copy_from_slice(&y);
+            set_blade_part(self.x, &z1);
+            *self.blade_acc = a1;
+            // the derivative at the new point: the next step's first stage (its blade states at
+            // the start are exactly z1) and, at t_end, the outputs
+            let e = heli.eval_shear(*self.t, self.x, &sticks, &wind, shear);
+            if finite(&e.dx, *self.t).is_ok() { dp.set_first_stage(*self.t, &self.x[..N_SLOW], &e.dx[..N_SLOW]); } else { dp.invalidate(); }
+            *self.last_eval = Some(CachedEval { t: *self.t, x: *self.x, inputs, shear, e });
+        }
+        *self.t = t_end;
+        Ok(())
+    }
+
+    /// The linearised staggered scheme (integrator 2, see [`Simulation::advance_staggered`]).
+    fn run<R: EmbeddedPair>(&mut self, rk: &mut R, t_end: f64) -> Result<(), ModelError> {
+        let eps = 1e-12 * t_end.abs().max(1.0);
+        let max_sub = self.max_sub;
+        // sub-steps of at most newmark_max_step (1 + 1e-6): the factor keeps the 2⁻³⁰ s time grid
+        // (1e-7 of a 0.01 s step) and ulp-level changes of h from changing their number
+        let substeps = |h: f64| ((h / max_sub * (1.0 - 1e-6)).ceil() as usize).clamp(1, MAX_SUBSTEPS);
+        let (heli, sticks, wind, shear, inputs) = (self.heli, self.sticks, self.wind, self.shear, self.inputs);
+        while t_end - *self.t > eps {
+            let mut h = rk.proposed_step();
+            if !(h > 0.0) { h = max_sub * 4.0; }
+            h = h.min(rk.max_step());
+            // the step the Runge-Kutta step will try (its proposal and landing rule: no sliver
+            // below 1 % of a step)
+            rk.set_proposed_step(h);
+            let t0 = *self.t;
+            let t1 = if 1.01 * h >= t_end - t0 { t_end } else { t0 + h };
+            let y0: [f64; N_SLOW] = self.x[..N_SLOW].try_into().unwrap();
+            let (z0, a0) = (blade_part(self.x), *self.blade_acc);
+            // the model at the start: the evaluation that ended the last step (or set the
+            // inputs), else a new one
+            let e0 = match self.last_eval.as_ref() {
+                Some(c) if c.matches(t0, self.x, &inputs, shear) => c.e,
+                _ => heli.eval_shear(t0, self.x, &sticks, &wind, shear),
+            };
+            finite(&e0.dx, t0)?;
+            let k1: [f64; N_SLOW] = e0.dx[..N_SLOW].try_into().unwrap();
+            rk.set_first_stage(t0, &y0, &k1);
+            // the loads' curvature along the trajectory, which the linearisation misses: the last
+            // step's end defect, growing as τ² (none after a restart)
+            let defect = match self.prev_defect.as_ref() { Some((hp, d)) if *hp > 0.0 => Some((*d, 1.0 / (hp * hp))), _ => None };
+            let lin = NewmarkLoads::Linear(LinearLoads { q0: Helicopter::blade_loads(&e0), z0, y0, t0, defect, jac: self.jac });
+            // (1) Newmark over [t0, t1] with the slow states extrapolated along the Taylor
+            // polynomial y0 + τ k1 + τ²/2 ÿ, the curvature ÿ from the first stages of this step
+            // and the last (none after a restart)
+            let mut curv = [0.0; N_SLOW];
+            if let Some((tp, kp)) = self.prev_k1.as_ref() {
+                if *tp < t0 {
+                    for i in 0..N_SLOW { curv[i] = (k1[i] - kp[i]) / (t0 - tp); }
+                }
+            }
+            *self.prev_k1 = Some((t0, k1));
+            let extrapolated = |tt: f64, ys: &mut [f64; N_SLOW]| {
+                let d = tt - t0;
+                for i in 0..N_SLOW { ys[i] = y0[i] + d * (k1[i] + 0.5 * d * curv[i]); }
+            };
+            let (mut z1, mut a1) = run_newmark(self.newmark, self.nodes, t0, t1 - t0, substeps(t1 - t0), &extrapolated, z0, a0, &lin)?;
+            // (2) the adaptive step on the slow states
+            let mut y = y0;
+            let mut t = t0;
+            let mut last: Option<(f64, StateVec, Eval)> = None;
+            let taken = {
+                let mut f = slow_rhs(heli, self.nodes, t0, t1, &sticks, &wind, shear, Some(&mut last));
+                rk.step(&mut f, &mut t, &mut y, t_end).map_err(step_error)?
+            };
+            *self.t = t;
+            self.x[..N_SLOW].copy_from_slice(&y);
+            let end = if t.to_bits() == t1.to_bits() {
+                // the last stage is f(t1, y1, z1)
+                set_blade_part(self.x, &z1);
+                let (te, xe, e) = last.expect("a step evaluates the model");
+                debug_assert!(te == t && xe == *self.x);
+                e
+            } else {
+                // shortened by the error control: Newmark again over the step taken, with the
+                // slow states of the dense output
+                let dense = |tt: f64, ys: &mut [f64; N_SLOW]| {
+                    let theta = if taken > 0.0 { ((tt - t0) / taken).clamp(0.0, 1.0) } else { 1.0 };
+                    rk.dense(theta, ys);
+                };
+                (z1, a1) = run_newmark(self.newmark, self.nodes, t0, taken, substeps(taken), &dense, z0, a0, &lin)?;
+                set_blade_part(self.x, &z1);
+                let e = heli.eval_shear(*self.t, self.x, &sticks, &wind, shear);
+                if finite(&e.dx, *self.t).is_ok() { rk.set_first_stage(*self.t, &self.x[..N_SLOW], &e.dx[..N_SLOW]); } else { rk.invalidate(); }
+                e
+            };
+            // the linearisation's error at the new point, for the next step
+            if let NewmarkLoads::Linear(l) = &lin {
+                let mut ql = [0.0; N_BLADE];
+                let ys: [f64; N_SLOW] = self.x[..N_SLOW].try_into().unwrap();
+                l.linear(&self.x[N_SLOW..N_SLOW + N_BLADE], &self.x[N_SLOW + N_BLADE..], &ys, &mut ql);
+                let qt = Helicopter::blade_loads(&end);
+                let mut d = [0.0; N_BLADE];
+                for i in 0..N_BLADE { d[i] = qt[i] - ql[i]; }
+                *self.prev_defect = if d.iter().all(|v| v.is_finite()) { Some((*self.t - t0, d)) } else { None };
+            }
+            // Newmark continues from the true blade accelerations at the new point
+            *self.blade_acc = if end.dx.iter().all(|v| v.is_finite()) { blade_acceleration(&end) } else { a1 };
+            *self.last_eval = Some(CachedEval { t: *self.t, x: *self.x, inputs, shear, e: end });
+        }
+        *self.t = t_end;
+        Ok(())
+    }
+}
+
+/// Where Newmark's generalized loads come from: the model (each load evaluation computes both
+/// rotors at the slow states given), or its linearisation about the step's start.
+enum NewmarkLoads<'a> {
+    Model { heli: &'a Helicopter, sticks: &'a Sticks, wind: &'a Vector3<f64>, shear: bool },
+    Linear(LinearLoads<'a>),
+}
+
+/// The generalized blade loads linearised about a point (t0; z0, y0) where they are `q0`:
+/// `Q(z, ż, y) = q0 + ∂Q/∂z (z − z0) + ∂Q/∂ż (ż − ż0) + ∂Q/∂y (y − y0)` (MODEL.md §11).
+/// Plus, if known, a defect `d (τ/h)²` (τ = t − t0), the curvature the last step of length h
+/// showed.
+struct LinearLoads<'a> { q0: [f64; N_BLADE], z0: [f64; 2 * N_BLADE], y0: [f64; N_SLOW], t0: f64, defect: Option<([f64; N_BLADE], f64)>, jac: &'a LoadJacobians }
+
+impl LinearLoads<'_> {
+    /// The linearised loads at (z, ż, y), without the defect term.
+    fn linear(&self, zq: &[f64], zv: &[f64], y: &[f64; N_SLOW], f: &mut [f64]) {
+        let j = self.jac;
+        for i in 0..N_BLADE {
+            let mut v = self.q0[i];
+            for k in 0..N_BLADE {
+                v += j.kx[i * N_BLADE + k] * (zq[k] - self.z0[k]) + j.cx[i * N_BLADE + k] * (zv[k] - self.z0[N_BLADE + k]);
+            }
+            for k in 0..N_SLOW { v += j.fy[i * N_SLOW + k] * (y[k] - self.y0[k]); }
+            f[i] = v;
+        }
+    }
+
+    fn eval(&self, t: f64, zq: &[f64], zv: &[f64], y: &[f64; N_SLOW], f: &mut [f64]) {
+        self.linear(zq, zv, y, f);
+        if let Some((d, inv_h2)) = self.defect {
+            let tau = t - self.t0;
+            for i in 0..N_BLADE { f[i] += d[i] * tau * tau * inv_h2; }
+        }
+    }
+}
+
+/// The flap accelerations (main, tail) of an evaluation.
+fn blade_acceleration(e: &Eval) -> [f64; N_BLADE] {
+    let mut a = [0.0; N_BLADE];
+    a[..3].copy_from_slice(&e.dx[ix::FLAP_D..ix::FLAP_D + 3]);
+    a[3..].copy_from_slice(&e.dx[ix::FLAP_TD..ix::FLAP_TD + 3]);
+    a
 }
 
 /// Round a time to the grid of 2⁻³⁰ s (exact in f64 up to 8·10⁶ s).
@@ -747,9 +983,9 @@ fn slow_rhs<'a>(heli: &'a Helicopter, nodes: &'a [[f64; 2 * N_BLADE]], t0: f64, 
 }
 
 #[allow(clippy::too_many_arguments)]
-fn run_newmark(heli: &Helicopter, nm: &mut Newmark, nodes: &mut Vec<[f64; 2 * N_BLADE]>, t0: f64, h: f64, n_sub: usize,
+fn run_newmark(nm: &mut Newmark, nodes: &mut Vec<[f64; 2 * N_BLADE]>, t0: f64, h: f64, n_sub: usize,
                slow: &dyn Fn(f64, &mut [f64; N_SLOW]), z0: [f64; 2 * N_BLADE], a0: [f64; N_BLADE],
-               sticks: &Sticks, wind: &Vector3<f64>, shear: bool) -> Result<([f64; 2 * N_BLADE], [f64; N_BLADE]), ModelError> {
+               loads: &NewmarkLoads) -> Result<([f64; 2 * N_BLADE], [f64; N_BLADE]), ModelError> {
     nodes.clear();
     nodes.push(z0);
     let mut q: [f64; N_BLADE] = z0[..N_BLADE].try_into().unwrap();
@@ -759,11 +995,16 @@ fn run_newmark(heli: &Helicopter, nm: &mut Newmark, nodes: &mut Vec<[f64; 2 * N_
     let mut load = |t: f64, zq: &[f64], zv: &[f64], f: &mut [f64]| -> Result<(), ModelError> {
         let mut ys = [0.0; N_SLOW];
         slow(t, &mut ys);
-        let mut x = [0.0; N_STATES];
-        x[..N_SLOW].copy_from_slice(&ys);
-        x[N_SLOW..N_SLOW + N_BLADE].copy_from_slice(zq);
-        x[N_SLOW + N_BLADE..].copy_from_slice(zv);
-        f.copy_from_slice(&heli.blade_loads_at(&x, sticks, wind, shear));
+        match loads {
+            NewmarkLoads::Linear(l) => l.eval(t, zq, zv, &ys, f),
+            NewmarkLoads::Model { heli, sticks, wind, shear } => {
+                let mut x = [0.0; N_STATES];
+                x[..N_SLOW].copy_from_slice(&ys);
+                x[N_SLOW..N_SLOW + N_BLADE].copy_from_slice(zq);
+                x[N_SLOW + N_BLADE..].copy_from_slice(zv);
+                f.copy_from_slice(&heli.blade_loads_at(&x, sticks, wind, *shear));
+            }
+        }
         if f.iter().all(|v| v.is_finite()) { Ok(()) } else { Err(ModelError::Integration(format!("non-finite blade load at t = {t}"))) }
     };
     for k in 0..n_sub {

@@ -26,13 +26,23 @@ fn worst(a: &[(f64, helielastic::simulation::Outputs)], b: &[(f64, helielastic::
 
 #[test]
 fn staggered_newmark_and_dormand_prince_agree_and_converge() {
+    staggered_agrees_with_dormand_prince_and_converges(IntegratorKind::NewmarkDormandPrince);
+}
+
+#[test]
+fn staggered_newmark_bogacki_shampine_agrees_with_dormand_prince_and_converges() {
+    staggered_agrees_with_dormand_prince_and_converges(IntegratorKind::NewmarkBogackiShampine);
+}
+
+fn staggered_agrees_with_dormand_prince_and_converges(staggered: IntegratorKind) {
     // the paper's case: collective +0.5 in ≈ +5 % of travel at 1 s; 10 s
     let step = Inputs { collective_delta: 5.0, ..Inputs::default() };
     let (t_end, h) = (10.0, 0.01);
-    let nm = run(base(IntegratorKind::NewmarkRungeKutta), h, t_end, 1.0, step);
+    let nm = run(base(staggered), h, t_end, 1.0, step);
     let dp = run(base(IntegratorKind::DormandPrince), h, t_end, 1.0, step);
-    let nm_f = run(fine(base(IntegratorKind::NewmarkRungeKutta)), h, t_end, 1.0, step);
+    let nm_f = run(fine(base(staggered)), h, t_end, 1.0, step);
     let dp_f = run(fine(base(IntegratorKind::DormandPrince)), h, t_end, 1.0, step);
+    eprintln!("{staggered:?} against one Dormand-Prince:");
     for s in SIGNALS {
         eprintln!("{s}: range {:.4e}; |NM−DP| {:.3e}, fine {:.3e}; |NM−NMfine| {:.3e}; |DP−DPfine| {:.3e}",
             range(&dp_f, s), max_diff(&nm, &dp, s, t_end), max_diff(&nm_f, &dp_f, s, t_end), max_diff(&nm, &nm_f, s, t_end), max_diff(&dp, &dp_f, s, t_end));
@@ -74,9 +84,9 @@ fn communication_step_does_not_change_the_trajectory() {
     // in the next test, at the default tolerances.
     let cases = [
         ("Dormand-Prince", base(IntegratorKind::DormandPrince), true),
-        ("staggered, default Newmark 5 ms, rel_tol 1e-9", Parameters { rel_tol: 1e-9, abs_tol: 1e-11, ..base(IntegratorKind::NewmarkRungeKutta) }, true),
-        ("staggered, Newmark 0.9 ms", Parameters { newmark_max_step: 0.0009, ..base(IntegratorKind::NewmarkRungeKutta) }, false),
-        ("staggered, default Newmark 5 ms", base(IntegratorKind::NewmarkRungeKutta), false),
+        ("staggered, default Newmark 5 ms, rel_tol 1e-9", Parameters { rel_tol: 1e-9, abs_tol: 1e-11, ..base(IntegratorKind::NewmarkDormandPrince) }, true),
+        ("staggered, Newmark 0.9 ms", Parameters { newmark_max_step: 0.0009, ..base(IntegratorKind::NewmarkDormandPrince) }, false),
+        ("staggered, default Newmark 5 ms", base(IntegratorKind::NewmarkDormandPrince), false),
     ];
     let mut failures = Vec::new();
     for (integ, p, check) in cases {
@@ -106,14 +116,26 @@ fn communication_step_does_not_change_the_trajectory() {
 
 #[test]
 fn communication_step_does_not_change_the_staggered_trajectory_at_default_tolerances() {
+    // integrator 0: 1e-4 of the range (the iterated scheme converges its blade states within
+    // each step to the tolerances, so only the error control's step sequences differ)
+    comm_step_invariance(IntegratorKind::NewmarkDormandPrince, 1e-4);
+    // integrator 2 linearises the blade loads about each step's start, and its steps follow the
+    // communication steps: the trajectory moves, but less than both staggered schemes' own
+    // error against the fine reference on this case (p: 3.9e-3 of the range for either, φ:
+    // 5.5e-3 for integrator 2; `heli-bench accuracy --integrator 0|2 --collective-delta 5
+    // --seconds 3`): bound 5e-3
+    comm_step_invariance(IntegratorKind::NewmarkBogackiShampine, 5e-3);
+}
+
+fn comm_step_invariance(staggered: IntegratorKind, bound: f64) {
     let step = Inputs { collective_delta: 5.0, ..Inputs::default() };
-    let runs: Vec<_> = [0.001, 0.01, 0.05].iter().map(|&h| run(base(IntegratorKind::NewmarkRungeKutta), h, 3.0, 0.0, step)).collect();
+    let runs: Vec<_> = [0.001, 0.01, 0.05].iter().map(|&h| run(base(staggered), h, 3.0, 0.0, step)).collect();
     for k in [0usize, 2] {
         for t in [1.0, 2.0, 3.0] {
             let at = |r: &[(f64, helielastic::simulation::Outputs)]| r.iter().find(|x| (x.0 - t).abs() < 1e-9).unwrap().1;
             for s in SIGNALS {
                 let d = (signal(&at(&runs[k]), s) - signal(&at(&runs[1]), s)).abs() / range(&runs[1], s).max(1e-12);
-                assert!(d < 1e-4, "comm step run {k} at {t} s: {s} differs by {d:e} of its range");
+                assert!(d < bound, "{staggered:?}: comm step run {k} at {t} s: {s} differs by {d:e} of its range");
             }
         }
     }
@@ -160,10 +182,12 @@ fn roundoff_in_the_communication_step_is_harmless() {
 #[test]
 fn roundoff_in_the_communication_step_is_harmless_for_the_staggered_scheme() {
     roundoff_cases(vec![
-        ("staggered, default Newmark step 0.005", base(IntegratorKind::NewmarkRungeKutta)),
-        ("staggered, Newmark step 0.01 (one Newmark step per 0.01 s)", Parameters { newmark_max_step: 0.01, ..base(IntegratorKind::NewmarkRungeKutta) }),
-        ("staggered, Newmark step 0.003 (no sub-step flip)", Parameters { newmark_max_step: 0.003, ..base(IntegratorKind::NewmarkRungeKutta) }),
-        ("staggered, rel_tol 1e-9", Parameters { rel_tol: 1e-9, abs_tol: 1e-11, ..base(IntegratorKind::NewmarkRungeKutta) }),
+        ("staggered, default Newmark step 0.005", base(IntegratorKind::NewmarkDormandPrince)),
+        ("staggered, Newmark step 0.01 (one Newmark step per 0.01 s)", Parameters { newmark_max_step: 0.01, ..base(IntegratorKind::NewmarkDormandPrince) }),
+        ("staggered, Newmark step 0.003 (no sub-step flip)", Parameters { newmark_max_step: 0.003, ..base(IntegratorKind::NewmarkDormandPrince) }),
+        ("staggered, rel_tol 1e-9", Parameters { rel_tol: 1e-9, abs_tol: 1e-11, ..base(IntegratorKind::NewmarkDormandPrince) }),
+        ("staggered Bogacki-Shampine, default Newmark step 0.005", base(IntegratorKind::NewmarkBogackiShampine)),
+        ("staggered Bogacki-Shampine, Newmark step 0.01", Parameters { newmark_max_step: 0.01, ..base(IntegratorKind::NewmarkBogackiShampine) }),
     ]);
 }
 
@@ -171,7 +195,7 @@ fn roundoff_in_the_communication_step_is_harmless_for_the_staggered_scheme() {
 
 #[test]
 fn trim_holds_with_zero_inputs() {
-    for integ in [IntegratorKind::NewmarkRungeKutta, IntegratorKind::DormandPrince] {
+    for integ in [IntegratorKind::NewmarkDormandPrince, IntegratorKind::DormandPrince, IntegratorKind::NewmarkBogackiShampine] {
         let mut sim = Simulation::new(base(integ), &aircraft(), 0.0).unwrap();
         let tr = sim.trim_result().unwrap().clone();
         let o0 = sim.outputs();
@@ -213,7 +237,7 @@ fn same_bits(a: &[f64], b: &[f64]) -> bool { a.iter().zip(b).all(|(x, y)| x.to_b
 
 #[test]
 fn snapshot_restores_bit_identically() {
-    for integ in [IntegratorKind::NewmarkRungeKutta, IntegratorKind::DormandPrince] {
+    for integ in [IntegratorKind::NewmarkDormandPrince, IntegratorKind::DormandPrince, IntegratorKind::NewmarkBogackiShampine] {
         let mut sim = run_to_one_second(integ);
         let snap = sim.snapshot();
         let first = continue_to_two_seconds(&mut sim);
@@ -229,7 +253,7 @@ fn snapshot_restores_bit_identically() {
 
 #[test]
 fn snapshot_bytes_round_trip_exactly() {
-    for integ in [IntegratorKind::NewmarkRungeKutta, IntegratorKind::DormandPrince] {
+    for integ in [IntegratorKind::NewmarkDormandPrince, IntegratorKind::DormandPrince, IntegratorKind::NewmarkBogackiShampine] {
         let mut sim = run_to_one_second(integ);
         let snap = sim.snapshot();
         let first = continue_to_two_seconds(&mut sim);

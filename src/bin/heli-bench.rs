@@ -69,7 +69,7 @@ impl Args {
 }
 
 fn integrator_kind(i: i32) -> IntegratorKind {
-    if i == 1 { IntegratorKind::DormandPrince } else { IntegratorKind::NewmarkRungeKutta }
+    match i { 1 => IntegratorKind::DormandPrince, 2 => IntegratorKind::NewmarkBogackiShampine, _ => IntegratorKind::NewmarkDormandPrince }
 }
 
 // ------------------------------------------------------------------------------------ rtf
@@ -250,7 +250,7 @@ fn trim_bench(a: &Args) {
     let reps: usize = a.get("--reps", 10);
     let nr: i32 = a.get("--nr", 10);
     let nw: i32 = a.get("--nw", 20);
-    let sim = model::trimmed(nr, nw, IntegratorKind::NewmarkRungeKutta);
+    let sim = model::trimmed(nr, nw, IntegratorKind::NewmarkDormandPrince);
     let heli = sim.helicopter();
     let cond = TrimCondition::level(51.44, 1600.2);
     let mut cpu = Vec::new();
@@ -377,22 +377,22 @@ fn kernel(a: &Args) {
     let n: usize = a.0.get(2).and_then(|v| v.parse().ok()).expect("kernel NAME N");
     match name.as_str() {
         "loads" => {
-            let sim = model::trimmed(10, 20, IntegratorKind::NewmarkRungeKutta);
+            let sim = model::trimmed(10, 20, IntegratorKind::NewmarkDormandPrince);
             let (_, _, call) = model::trimmed_call(&sim);
             for _ in 0..n {
                 black_box(black_box(&call).call(sim.helicopter()));
             }
         }
         "eval" => {
-            let sim = model::trimmed(10, 20, IntegratorKind::NewmarkRungeKutta);
+            let sim = model::trimmed(10, 20, IntegratorKind::NewmarkDormandPrince);
             let (x, s, _) = model::trimmed_call(&sim);
             let w = nalgebra::Vector3::zeros();
             for _ in 0..n {
                 black_box(sim.helicopter().eval(0.0, black_box(&x), &s, &w));
             }
         }
-        "dostep" | "dostep1" => {
-            let mut f = Fmu::standard(10, 20, if name == "dostep1" { 1 } else { 0 });
+        "dostep" | "dostep1" | "dostep2" => {
+            let mut f = Fmu::standard(10, 20, match name.as_str() { "dostep1" => 1, "dostep2" => 2, _ => 0 });
             let vrs = output_vrs();
             let mut out = vec![0.0; vrs.len()];
             for _ in 0..n {
@@ -402,7 +402,7 @@ fn kernel(a: &Args) {
             black_box(&out);
         }
         "trim" => {
-            let sim = model::trimmed(10, 20, IntegratorKind::NewmarkRungeKutta);
+            let sim = model::trimmed(10, 20, IntegratorKind::NewmarkDormandPrince);
             let cond = TrimCondition::level(51.44, 1600.2);
             for _ in 0..n {
                 black_box(trim::trim(sim.helicopter(), &cond, TrimMethod::Newton).expect("trim"));
@@ -411,7 +411,7 @@ fn kernel(a: &Args) {
         "grid-step" => {
             let nr: i32 = a.0.get(3).and_then(|v| v.parse().ok()).expect("NR");
             let nw: i32 = a.0.get(4).and_then(|v| v.parse().ok()).expect("NW");
-            let mut sim = model::trimmed(nr, nw, IntegratorKind::NewmarkRungeKutta);
+            let mut sim = model::trimmed(nr, nw, IntegratorKind::NewmarkDormandPrince);
             for k in 1..=n {
                 sim.advance(k as f64 * 0.01).expect("advance");
             }

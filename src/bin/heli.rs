@@ -37,7 +37,8 @@ TRIM OPTIONS:
 
 SIMULATE OPTIONS (and --blade-frequency, --nr, --nw, --mass, --rotor-speed, --aircraft above):
   --step H             communication step, s (default 0.01)
-  --integrator I       0 or newmark (default: Newmark + Bogacki-Shampine), 1 or dopri (one Dormand-Prince)
+  --integrator I       0 or newmark (default: Newmark + Dormand-Prince), 1 or dopri (one Dormand-Prince),
+                       2 or newmark-bs (Newmark + Bogacki-Shampine 3(2))
   --dir DIR            output folder (default results/SCENARIO)
   --no-plots           CSV only
 ";
@@ -181,7 +182,7 @@ fn parse_common(args: &[String], extra: &mut dyn FnMut(&str, &mut dyn Iterator<I
             "--mass" => p.mass = num(val(a)?, a)?,
             "--altitude" => p.initial_altitude = num(val(a)?, a)?,
             "--rotor-speed" => p.rotor_speed = num(val(a)?, a)?,
-            "--integrator" => p.integrator = match val(a)?.as_str() { "0" | "newmark" => IntegratorKind::NewmarkRungeKutta, "1" | "dopri" => IntegratorKind::DormandPrince, o => return Err(format!("--integrator: `{o}`")) },
+            "--integrator" => p.integrator = match val(a)?.as_str() { "0" | "newmark" => IntegratorKind::NewmarkDormandPrince, "1" | "dopri" => IntegratorKind::DormandPrince, "2" | "newmark-bs" => IntegratorKind::NewmarkBogackiShampine, o => return Err(format!("--integrator: `{o}`")) },
             "--aircraft" => aircraft = Aircraft::from_file(std::path::Path::new(&val(a)?))?,
             "--out" => out = Some(PathBuf::from(val(a)?)),
             "--help" | "-h" => { print!("{HELP}"); std::process::exit(0) }

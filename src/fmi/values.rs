@@ -65,10 +65,11 @@ impl Values {
     pub fn parameters(&self) -> Result<Parameters, ModelError> {
         let mut p = self.params.clone();
         p.integrator = match self.integrator {
-            0 => IntegratorKind::NewmarkRungeKutta,
+            0 => IntegratorKind::NewmarkDormandPrince,
             1 => IntegratorKind::DormandPrince,
+            2 => IntegratorKind::NewmarkBogackiShampine,
             other => {
-                return Err(ModelError::ParameterOutOfRange { name: "integrator", value: other as f64, min: 0.0, max: 1.0 })
+                return Err(ModelError::ParameterOutOfRange { name: "integrator", value: other as f64, min: 0.0, max: 2.0 })
             }
         };
         Ok(p)
@@ -235,7 +236,7 @@ mod tests {
         // The table is the source of truth; the library's Parameters::default() should agree.
         let v = Values::start();
         let mut d = Parameters::default();
-        d.integrator = IntegratorKind::NewmarkRungeKutta;
+        d.integrator = IntegratorKind::NewmarkDormandPrince;
         assert_eq!(v.parameters().unwrap(), d);
         assert_eq!(v.aircraft_file, "uh60a.json");
     }
