@@ -4,7 +4,7 @@
 //! * `rotor_loads`: `Rotor::loads` of the main rotor at the trimmed state (the Nr × Nw
 //!   blade-element summation, the multi-blade flap equations, Pitt-Peters rates);
 //! * `helicopter_eval`: one right-hand side `Helicopter::eval` (both rotors, airframe, 6-DOF);
-//! * `fmi2DoStep_0.01s/integrator_0|1`: one communication step of 0.01 s through the C ABI
+//! * `fmi2DoStep_0.01s/integrator_0|1|2`: one communication step of 0.01 s through the C ABI
 //!   (fmi2Instantiate → fmi2SetupExperiment → fmi2EnterInitializationMode →
 //!   fmi2ExitInitializationMode, then fmi2DoStep timed, a fresh instance every 10 s of flight);
 //! * `trim_newton_100kt`: `trim::trim` with the default method (Newton / Levenberg-Marquardt).
@@ -36,7 +36,7 @@ fn do_step(c: &mut Criterion) {
     // a fresh instance every 1000 steps (10 s) keeps every timed step in steady flight. Only
     // the fmi2DoStep calls are timed.
     const STEPS_PER_INSTANCE: u64 = 1000;
-    for integrator in [0, 1] {
+    for integrator in [0, 1, 2] {
         g.bench_function(format!("integrator_{integrator}"), |b| {
             b.iter_custom(|iters| {
                 let mut total = std::time::Duration::ZERO;

@@ -302,7 +302,7 @@ impl Fmu {
 
 #[test]
 fn out_of_range_parameters_are_refused_at_exit_initialization_mode() {
-    for (name, value, range) in [("Nr", 0, "[1, 200]"), ("Nw", 3, "[4, 720]"), ("integrator", 2, "[0, 1]")] {
+    for (name, value, range) in [("Nr", 0, "[1, 200]"), ("Nw", 3, "[4, 720]"), ("integrator", 3, "[0, 2]")] {
         let f = Fmu::new("range");
         assert_eq!(f.set_integer(vr(name), value), fmi2OK);
         assert_eq!(f.setup(0.0), fmi2OK);

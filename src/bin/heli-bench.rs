@@ -4,7 +4,7 @@
 //! count the time the thread waits for a core; wall-clock times are printed next to them.
 //!
 //! ```text
-//! heli-bench rtf  [--integrator 0|1] [--seconds 60] [--step 0.01] [--nr 10] [--nw 20] [--reps 3]
+//! heli-bench rtf  [--integrator 0|1|2] [--seconds 60] [--step 0.01] [--nr 10] [--nw 20] [--reps 3]
 //!                 [--rigid] [--no-get] [--trace] [--newmark-step S]  real-time factor through the C ABI (fmi2DoStep + fmi2GetReal)
 //! heli-bench grid [--seconds 2] [--reps 1]  cost per 0.01 s step (Simulation::advance) and per
 //!                                           Helicopter::eval for Nr × Nw, with a + b·Nr·Nw fits
@@ -16,7 +16,7 @@
 //!                 [--rigid] [--blade-frequency W]
 //!                                           library run against a fine reference (step input at 1 s,
 //!                                           0.01 s communication steps): worst |Δ| / range per output
-//! heli-bench kernel NAME N                  run NAME (loads | eval | dostep | trim | grid-step NR NW)
+//! heli-bench kernel NAME N                  run NAME (loads | eval | dostep | dostep1 | dostep2 | trim | grid-step NR NW)
 //!                                           N times after the set-up, for instruction counting with
 //!                                           valgrind --tool=callgrind (count(N) − count(0)) / N
 //! ```
@@ -255,9 +255,11 @@ fn trim_bench(a: &Args) {
     let cond = TrimCondition::level(51.44, 1600.2);
     let mut cpu = Vec::new();
     let mut last = None;
+    // 20 trims per timed block: the thread CPU clock of some VMs ticks in milliseconds
+    const BLOCK: usize = 20;
     for _ in 0..reps {
-        let (t, c, _) = timed(|| trim::trim(heli, &cond, TrimMethod::Newton).expect("trim"));
-        cpu.push(c);
+        let (t, c, _) = timed(|| (0..BLOCK).map(|_| trim::trim(heli, &cond, TrimMethod::Newton).expect("trim")).last().unwrap());
+        cpu.push(c / BLOCK as f64);
         last = Some(t);
     }
     let t = last.unwrap();
