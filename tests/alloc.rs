@@ -1,7 +1,7 @@
 //! Heap use of the FMU through its C ABI (product issue "Speed", docs/performance.md):
 //!
 //! * fmi2DoStep and fmi2GetReal allocate nothing in steady state (after a few warm-up steps),
-//!   also right after an input change by fmi2SetReal, for both integrators;
+//!   also right after an input change by fmi2SetReal, for the three integrators;
 //! * one instance holds less than 1 MiB of heap: the bytes allocated minus the bytes freed
 //!   during fmi2Instantiate + fmi2SetupExperiment + fmi2EnterInitializationMode +
 //!   fmi2ExitInitializationMode (which builds and trims the model), i.e. what is live when
@@ -116,7 +116,7 @@ fn do_step_and_get_real_do_not_allocate_and_an_instance_is_small() {
     assert_eq!((c.allocs, c.bytes_allocated), (1, 800), "{c:?}");
     let vrs = output_vrs();
     let mut out = vec![0.0; vrs.len()];
-    for integrator in [0, 1] {
+    for integrator in [0, 1, 2] {
         // ---- memory of one instance: live heap after initialization
         let args = InstantiateArgs::new("alloc");
         let p = params(integrator);
