@@ -100,14 +100,16 @@ def shear_refs():
 # integrator 0 (default: Newmark blades staggered with Dormand-Prince): every change of an input
 # restarts the staggered scheme (HeliElastic's set_inputs invalidates the Dormand-Prince step and
 # re-initializes the Newmark accelerations), so the coupled run steps the blades differently at each
-# communication point; measured 7.4e-4 (p), 5e-4 (r), <= 1e-4 for theta, q, vertical_speed, the
-# same with both schemes and not smaller at tighter tolerances: a property of the integrator, not of
-# the coupling. Bound 3e-3 (4x margin).
-SHEAR_TOL = {1: 1e-4, 0: 3e-3}
+# communication point; measured 8.8e-5 (p), 5.3e-5 (r), <= 5e-5 for the others. Bound 4e-4 (4x).
+# integrator 2 (linearised Newmark + Bogacki-Shampine): an input change also drops the history of
+# its predictor (the slow states' curvature, the load defect), so the coupled run, whose wind input
+# changes every step, runs on the linear predictor throughout; measured 5.2e-4 (p, psi), the same
+# for both masters. Bound 2e-3 (4x), within the scheme's own error against the reference (1.4e-3).
+SHEAR_TOL = {1: 1e-4, 0: 4e-4, 2: 2e-3}
 
 
 @pytest.mark.parametrize("scheme", coupling.SCHEMES)
-@pytest.mark.parametrize("integrator", [1, 0])
+@pytest.mark.parametrize("integrator", [1, 0, 2])
 def test_wind_from_the_shear_fmu_matches_the_built_in_shear(make, shear_refs, integrator, scheme):
     if integrator not in shear_refs:
         shear_refs[integrator] = shear_run(make, integrator, coupled=False)
