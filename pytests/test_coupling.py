@@ -123,7 +123,8 @@ def test_wind_from_the_shear_fmu_matches_the_built_in_shear(make, shear_refs, in
     assert np.array_equal(y[:51], ref[:51]), "identical before the shear starts at 0.5 s"
 
 
-DAMPER_CONFIGS = {"rigid-coarse": dict(FAST, initial_airspeed=51.44), "elastic-default": dict(initial_airspeed=51.44)}
+DAMPER_CONFIGS = {"rigid-coarse": dict(FAST, initial_airspeed=51.44), "elastic-default": dict(initial_airspeed=51.44),
+                  "elastic-realtime": dict(initial_airspeed=51.44, integrator=2)}
 
 
 def damper_run(make, start, closed, n=1000):
@@ -143,7 +144,8 @@ def damper_run(make, start, closed, n=1000):
 def test_rate_damper_damps_the_collective_step_response(make, config):
     """Measured open/closed with the default gains k_p, k_q, k_r = 15, 100, 100 %/(rad/s):
     rigid-coarse: peak |p| 7.3, |q| 15, |r| 16; excursion theta 4.5, phi 10, psi 13;
-    elastic-default: peak |p| 2.0, |q| 8.8, |r| 91; excursion theta 14, phi 19, psi 158.
+    elastic-default: peak |p| 2.0, |q| 8.8, |r| 91; excursion theta 14, phi 19, psi 158;
+    elastic-realtime (integrator 2): the same to two digits (|r| 90.5).
     (Elastic blades: k_p >= 30 destabilizes a roll oscillation of about 6 Hz, also with
     0.0025 s steps, so it is the model's roll mode under rate feedback, not the coupling delay.)"""
     y_open = damper_run(make, DAMPER_CONFIGS[config], False)
