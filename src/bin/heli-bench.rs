@@ -4,7 +4,7 @@
 //! count the time the thread waits for a core; wall-clock times are printed next to them.
 //!
 //! ```text
-//! heli-bench rtf  [--integrator 0|1|2] [--seconds 60] [--step 0.01] [--nr 10] [--nw 20] [--reps 3]
+//! heli-bench rtf  [--integrator 0|1|2] [--input-every-step] [--seconds 60] [--step 0.01] [--nr 10] [--nw 20] [--reps 3]
 //!                 [--rigid] [--no-get] [--trace] [--newmark-step S]  real-time factor through the C ABI (fmi2DoStep + fmi2GetReal)
 //! heli-bench grid [--seconds 2] [--reps 1]  cost per 0.01 s step (Simulation::advance) and per
 //!                                           Helicopter::eval for Nr × Nw, with a + b·Nr·Nw fits
@@ -83,6 +83,8 @@ fn rtf(a: &Args) {
     let reps: usize = a.get("--reps", 3);
     let get = !a.flag("--no-get");
     let elastic = !a.flag("--rigid");
+    // closed-loop pattern: a new collective input before every step (0.1 % of travel, 1 Hz)
+    let vary = a.flag("--input-every-step");
     let newmark_step: Option<f64> = a.0.iter().position(|x| x == "--newmark-step").map(|_| a.get("--newmark-step", 0.0));
     let steps = (seconds / h).round() as usize;
     let vrs = output_vrs();
@@ -103,6 +105,7 @@ fn rtf(a: &Args) {
         let (mut seg_cpu, mut seg_t) = (thread_cpu(), 0.0);
         let ((), c, w) = timed(|| {
             for k in 0..steps {
+                if vary { f.set_real(fmu::vr("collective_delta"), 0.1 * (std::f64::consts::TAU * k as f64 * h).sin()); }
                 f.step(h);
                 if get {
                     f.get_reals(&vrs, &mut out);
@@ -128,9 +131,10 @@ fn rtf(a: &Args) {
     let best_wall = wall.iter().cloned().fold(f64::INFINITY, f64::min);
     let med_cpu = median(&mut cpu.clone());
     println!(
-        "rtf integrator={integrator} Nr={nr} Nw={nw} {} h={h} s, {seconds} s simulated, {steps} fmi2DoStep{}, {reps} runs",
+        "rtf integrator={integrator} Nr={nr} Nw={nw} {} h={h} s, {seconds} s simulated, {steps} fmi2DoStep{}{}, {reps} runs",
         if elastic { "elastic" } else { "rigid" },
-        if get { " + fmi2GetReal(all outputs)" } else { "" }
+        if get { " + fmi2GetReal(all outputs)" } else { "" },
+        if vary { " + fmi2SetReal(collective_delta) before each" } else { "" }
     );
     println!(
         "  real-time factor: best {:.0}x  median {:.0}x (on-CPU)   best {:.0}x (wall)",
