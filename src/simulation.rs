@@ -695,13 +695,14 @@ struct Staggered<'a> {
 
 impl Staggered<'_> {
     /// The iterated staggered scheme of integrator 0 (MODEL.md §11), per Dormand-Prince step:
-    /// (1) Newmark predicts the blade states over the step with the slow states frozen; (2)
+    /// (1) Newmark predicts the blade states over the step with the loads linearised about the
+    /// start and the slow states extrapolated along their first stage (no evaluation); (2)
     /// Dormand-Prince takes its adaptive step with the blade states interpolated from that
     /// prediction; (3) Newmark corrects the blade states over the step taken, with the slow
     /// states from the dense output; (4) Dormand-Prince repeats that step (same size) with the
     /// corrected blade states, and (5) Newmark corrects once more; (4)-(5) are skipped when the
     /// corrected blade states already agree with the ones the step used within the
-    /// tolerances. Newmark's loads are the model's (one evaluation of both rotors per
+    /// tolerances. The corrector's loads are the model's (one evaluation of both rotors per
     /// sub-step, the aerodynamic stiffness and damping in its implicit matrix).
     fn run_iterated(&mut self, dp: &mut DormandPrince, t_end: f64) -> Result<(), ModelError> {
         let eps = 1e-12 * t_end.abs().max(1.0);
@@ -718,13 +719,24 @@ impl Staggered<'_> {
             let t0 = *self.t;
             let y0: [f64; N_SLOW] = self.x[..N_SLOW].try_into().unwrap();
             let (z0, a0) = (blade_part(self.x), *self.blade_acc);
-            // the first stage from the evaluation that ended the last step (or set the inputs)
-            if let Some(c) = self.last_eval.as_ref() {
-                if c.matches(t0, self.x, &inputs, shear) && finite(&c.e.dx, t0).is_ok() { dp.set_first_stage(t0, &y0, &c.e.dx[..N_SLOW]); }
-            }
-            // (1) predictor
-            let frozen = |_: f64, y: &mut [f64; N_SLOW]| { *y = y0; };
-            run_newmark(self.newmark, self.nodes, t0, h, substeps(h), &frozen, z0, a0, &loads)?;
+            // the model at the start: the evaluation that ended the last step (or set the
+            // inputs), else a new one; its derivative is the first stage
+            let e0 = match self.last_eval.as_ref() {
+                Some(c) if c.matches(t0, self.x, &inputs, shear) => c.e,
+                _ => heli.eval_shear(t0, self.x, &sticks, &wind, shear),
+            };
+            finite(&e0.dx, t0)?;
+            let k1: [f64; N_SLOW] = e0.dx[..N_SLOW].try_into().unwrap();
+            dp.set_first_stage(t0, &y0, &k1);
+            // (1) predictor: Newmark with the loads linearised about the start and the slow
+            // states extrapolated along their first stage (no model evaluation; the corrector
+            // below uses the model's loads)
+            let extrapolated = |tt: f64, ys: &mut [f64; N_SLOW]| {
+                let d = tt - t0;
+                for i in 0..N_SLOW { ys[i] = y0[i] + d * k1[i]; }
+            };
+            let predictor = NewmarkLoads::Linear(LinearLoads { q0: Helicopter::blade_loads(&e0), z0, y0, t0, defect: None, jac: self.jac });
+            run_newmark(self.newmark, self.nodes, t0, h, substeps(h), &extrapolated, z0, a0, &predictor)?;
             // (2) Dormand-Prince, adaptive, on the slow states; f(t0, y0) with the blade states
             // z0 is kept for the repetition (4)
             let mut y = y0;
