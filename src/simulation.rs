@@ -694,6 +694,28 @@ struct Staggered<'a> {
 }
 
 impl Staggered<'_> {
+    /// The model at the start of a step: the evaluation that ended the last step (or set the
+    /// inputs), else a new one. Its slow-state derivative becomes the pair's first stage.
+    fn model_at_start<R: EmbeddedPair>(&self, rk: &mut R) -> Result<(Eval, [f64; N_SLOW]), ModelError> {
+        let t0 = *self.t;
+        let e0 = match self.last_eval.as_ref() {
+            Some(c) if c.matches(t0, self.x, &self.inputs, self.shear) => c.e,
+            _ => self.heli.eval_shear(t0, self.x, &self.sticks, &self.wind, self.shear),
+        };
+        finite(&e0.dx, t0)?;
+        let k1: [f64; N_SLOW] = e0.dx[..N_SLOW].try_into().unwrap();
+        rk.set_first_stage(t0, &self.x[..N_SLOW], &k1);
+        Ok((e0, k1))
+    }
+
+    /// The model at the new point: the next step's first stage (dropped if not finite) and
+    /// the outputs.
+    fn model_at_end<R: EmbeddedPair>(&self, rk: &mut R) -> Eval {
+        let e = self.heli.eval_shear(*self.t, self.x, &self.sticks, &self.wind, self.shear);
+        if finite(&e.dx, *self.t).is_ok() { rk.set_first_stage(*self.t, &self.x[..N_SLOW], &e.dx[..N_SLOW]); } else { rk.invalidate(); }
+        e
+    }
+
     /// The iterated staggered scheme of integrator 0 (MODEL.md §11), per Dormand-Prince step:
     /// (1) Newmark predicts the blade states over the step with the loads linearised about the
     /// start and the slow states extrapolated along their first stage (no evaluation); (2)
@@ -707,7 +729,6 @@ impl Staggered<'_> {
     fn run_iterated(&mut self, dp: &mut DormandPrince, t_end: f64) -> Result<(), ModelError> {
         let eps = 1e-12 * t_end.abs().max(1.0);
         let max_sub = self.max_sub;
-        let substeps = |h: f64| ((h / max_sub * (1.0 - 1e-6)).ceil() as usize).clamp(1, MAX_SUBSTEPS);
         let (heli, sticks, wind, shear, inputs) = (self.heli, self.sticks, self.wind, self.shear, self.inputs);
         let loads = NewmarkLoads::Model { heli, sticks: &sticks, wind: &wind, shear };
         while t_end - *self.t > eps {
@@ -719,15 +740,7 @@ impl Staggered<'_> {
             let t0 = *self.t;
             let y0: [f64; N_SLOW] = self.x[..N_SLOW].try_into().unwrap();
             let (z0, a0) = (blade_part(self.x), *self.blade_acc);
-            // the model at the start: the evaluation that ended the last step (or set the
-            // inputs), else a new one; its derivative is the first stage
-            let e0 = match self.last_eval.as_ref() {
-                Some(c) if c.matches(t0, self.x, &inputs, shear) => c.e,
-                _ => heli.eval_shear(t0, self.x, &sticks, &wind, shear),
-            };
-            finite(&e0.dx, t0)?;
-            let k1: [f64; N_SLOW] = e0.dx[..N_SLOW].try_into().unwrap();
-            dp.set_first_stage(t0, &y0, &k1);
+            let (e0, k1) = self.model_at_start(dp)?;
             // (1) predictor: Newmark with the loads linearised about the start and the slow
             // states extrapolated along their first stage (no model evaluation; the corrector
             // below uses the model's loads)
@@ -735,16 +748,15 @@ impl Staggered<'_> {
                 let d = tt - t0;
                 for i in 0..N_SLOW { ys[i] = y0[i] + d * k1[i]; }
             };
-            let predictor = NewmarkLoads::Linear(LinearLoads { q0: Helicopter::blade_loads(&e0), z0, y0, t0, defect: None, jac: self.jac });
-            run_newmark(self.newmark, self.nodes, t0, h, substeps(h), &extrapolated, z0, a0, &predictor)?;
-            // (2) Dormand-Prince, adaptive, on the slow states; f(t0, y0) with the blade states
-            // z0 is kept for the repetition (4)
+            let predictor = LinearLoads { q0: Helicopter::blade_loads(&e0), z0, y0, t0, defect: None, jac: self.jac };
+            let predictor = NewmarkLoads::Linear(&predictor);
+            run_newmark(self.newmark, self.nodes, t0, h, max_sub, &extrapolated, z0, a0, &predictor)?;
+            // (2) Dormand-Prince, adaptive, on the slow states (its first stage k1 is kept for
+            // the repetition (4))
             let mut y = y0;
             let mut t = t0;
-            let mut k1_0 = [0.0; N_SLOW];
             let taken = {
                 let mut f = slow_rhs(heli, self.nodes, t0, t0 + h, &sticks, &wind, shear, None);
-                k1_0.copy_from_slice(dp.first_stage(&mut f, t0, &y0).map_err(step_error)?);
                 dp.step(&mut f, &mut t, &mut y, t_end).map_err(step_error)?
             };
             let mut z1 = z0;
@@ -759,7 +771,7 @@ impl Staggered<'_> {
                         let theta = if taken > 0.0 { ((tt - t0) / taken).clamp(0.0, 1.0) } else { 1.0 };
                         dp.dense(theta, ys);
                     };
-                    (z1, a1) = run_newmark(self.newmark, self.nodes, t0, taken, substeps(taken), &dense, z0, a0, &loads)?;
+                    (z1, a1) = run_newmark(self.newmark, self.nodes, t0, taken, max_sub, &dense, z0, a0, &loads)?;
                 }
                 if pass == 1 { break; }
                 // converged when the corrected blade states agree with the ones the step used
@@ -770,7 +782,7 @@ impl Staggered<'_> {
                 y = y0;
                 let mut tt = t0;
                 let mut f = slow_rhs(heli, self.nodes, t0, t0 + taken, &sticks, &wind, shear, None);
-                dp.set_first_stage(t0, &y0, &k1_0);
+                dp.set_first_stage(t0, &y0, &k1);
                 dp.fixed_step(&mut f, &mut tt, &mut y, taken).map_err(step_error)?;
             }
             *self.t = if (t0 + taken - t_end).abs() <= eps { t_end } else { t0 + taken };
@@ -779,8 +791,7 @@ impl Staggered<'_> {
             *self.blade_acc = a1;
             // the derivative at the new point: the next step's first stage (its blade states at
             // the start are exactly z1) and, at t_end, the outputs
-            let e = heli.eval_shear(*self.t, self.x, &sticks, &wind, shear);
-            if finite(&e.dx, *self.t).is_ok() { dp.set_first_stage(*self.t, &self.x[..N_SLOW], &e.dx[..N_SLOW]); } else { dp.invalidate(); }
+            let e = self.model_at_end(dp);
             *self.last_eval = Some(CachedEval { t: *self.t, x: *self.x, inputs, shear, e });
         }
         *self.t = t_end;
@@ -791,9 +802,6 @@ impl Staggered<'_> {
     fn run<R: EmbeddedPair>(&mut self, rk: &mut R, t_end: f64) -> Result<(), ModelError> {
         let eps = 1e-12 * t_end.abs().max(1.0);
         let max_sub = self.max_sub;
-        // sub-steps of at most newmark_max_step (1 + 1e-6): the factor keeps the 2⁻³⁰ s time grid
-        // (1e-7 of a 0.01 s step) and ulp-level changes of h from changing their number
-        let substeps = |h: f64| ((h / max_sub * (1.0 - 1e-6)).ceil() as usize).clamp(1, MAX_SUBSTEPS);
         let (heli, sticks, wind, shear, inputs) = (self.heli, self.sticks, self.wind, self.shear, self.inputs);
         while t_end - *self.t > eps {
             let mut h = rk.proposed_step();
@@ -806,19 +814,12 @@ impl Staggered<'_> {
             let t1 = if 1.01 * h >= t_end - t0 { t_end } else { t0 + h };
             let y0: [f64; N_SLOW] = self.x[..N_SLOW].try_into().unwrap();
             let (z0, a0) = (blade_part(self.x), *self.blade_acc);
-            // the model at the start: the evaluation that ended the last step (or set the
-            // inputs), else a new one
-            let e0 = match self.last_eval.as_ref() {
-                Some(c) if c.matches(t0, self.x, &inputs, shear) => c.e,
-                _ => heli.eval_shear(t0, self.x, &sticks, &wind, shear),
-            };
-            finite(&e0.dx, t0)?;
-            let k1: [f64; N_SLOW] = e0.dx[..N_SLOW].try_into().unwrap();
-            rk.set_first_stage(t0, &y0, &k1);
+            let (e0, k1) = self.model_at_start(rk)?;
             // the loads' curvature along the trajectory, which the linearisation misses: the last
             // step's end defect, growing as τ² (none after a restart)
             let defect = match self.prev_defect.as_ref() { Some((hp, d)) if *hp > 0.0 => Some((*d, 1.0 / (hp * hp))), _ => None };
-            let lin = NewmarkLoads::Linear(LinearLoads { q0: Helicopter::blade_loads(&e0), z0, y0, t0, defect, jac: self.jac });
+            let lin = LinearLoads { q0: Helicopter::blade_loads(&e0), z0, y0, t0, defect, jac: self.jac };
+            let loads = NewmarkLoads::Linear(&lin);
             // (1) Newmark over [t0, t1] with the slow states extrapolated along the Taylor
             // polynomial y0 + τ k1 + τ²/2 ÿ, the curvature ÿ from the first stages of this step
             // and the last (none after a restart)
@@ -833,7 +834,7 @@ impl Staggered<'_> {
                 let d = tt - t0;
                 for i in 0..N_SLOW { ys[i] = y0[i] + d * (k1[i] + 0.5 * d * curv[i]); }
             };
-            let (mut z1, mut a1) = run_newmark(self.newmark, self.nodes, t0, t1 - t0, substeps(t1 - t0), &extrapolated, z0, a0, &lin)?;
+            let (mut z1, mut a1) = run_newmark(self.newmark, self.nodes, t0, t1 - t0, max_sub, &extrapolated, z0, a0, &loads)?;
             // (2) the adaptive step on the slow states
             let mut y = y0;
             let mut t = t0;
@@ -857,17 +858,15 @@ impl Staggered<'_> {
                     let theta = if taken > 0.0 { ((tt - t0) / taken).clamp(0.0, 1.0) } else { 1.0 };
                     rk.dense(theta, ys);
                 };
-                (z1, a1) = run_newmark(self.newmark, self.nodes, t0, taken, substeps(taken), &dense, z0, a0, &lin)?;
+                (z1, a1) = run_newmark(self.newmark, self.nodes, t0, taken, max_sub, &dense, z0, a0, &loads)?;
                 set_blade_part(self.x, &z1);
-                let e = heli.eval_shear(*self.t, self.x, &sticks, &wind, shear);
-                if finite(&e.dx, *self.t).is_ok() { rk.set_first_stage(*self.t, &self.x[..N_SLOW], &e.dx[..N_SLOW]); } else { rk.invalidate(); }
-                e
+                self.model_at_end(rk)
             };
             // the linearisation's error at the new point, for the next step
-            if let NewmarkLoads::Linear(l) = &lin {
+            {
                 let mut ql = [0.0; N_BLADE];
                 let ys: [f64; N_SLOW] = self.x[..N_SLOW].try_into().unwrap();
-                l.linear(&self.x[N_SLOW..N_SLOW + N_BLADE], &self.x[N_SLOW + N_BLADE..], &ys, &mut ql);
+                lin.linear(&self.x[N_SLOW..N_SLOW + N_BLADE], &self.x[N_SLOW + N_BLADE..], &ys, &mut ql);
                 let qt = Helicopter::blade_loads(&end);
                 let mut d = [0.0; N_BLADE];
                 for i in 0..N_BLADE { d[i] = qt[i] - ql[i]; }
@@ -886,7 +885,7 @@ impl Staggered<'_> {
 /// rotors at the slow states given), or its linearisation about the step's start.
 enum NewmarkLoads<'a> {
     Model { heli: &'a Helicopter, sticks: &'a Sticks, wind: &'a Vector3<f64>, shear: bool },
-    Linear(LinearLoads<'a>),
+    Linear(&'a LinearLoads<'a>),
 }
 
 /// The generalized blade loads linearised about a point (t0; z0, y0) where they are `q0`:
@@ -995,7 +994,8 @@ fn slow_rhs<'a>(heli: &'a Helicopter, nodes: &'a [[f64; 2 * N_BLADE]], t0: f64, 
 }
 
 #[allow(clippy::too_many_arguments)]
-fn run_newmark(nm: &mut Newmark, nodes: &mut Vec<[f64; 2 * N_BLADE]>, t0: f64, h: f64, n_sub: usize,
+/// Newmark over [t0, t0 + h] in equal sub-steps of at most `max_sub`, recording the nodes.
+fn run_newmark(nm: &mut Newmark, nodes: &mut Vec<[f64; 2 * N_BLADE]>, t0: f64, h: f64, max_sub: f64,
                slow: &dyn Fn(f64, &mut [f64; N_SLOW]), z0: [f64; 2 * N_BLADE], a0: [f64; N_BLADE],
                loads: &NewmarkLoads) -> Result<([f64; 2 * N_BLADE], [f64; N_BLADE]), ModelError> {
     nodes.clear();
@@ -1003,6 +1003,9 @@ fn run_newmark(nm: &mut Newmark, nodes: &mut Vec<[f64; 2 * N_BLADE]>, t0: f64, h
     let mut q: [f64; N_BLADE] = z0[..N_BLADE].try_into().unwrap();
     let mut qd: [f64; N_BLADE] = z0[N_BLADE..].try_into().unwrap();
     let mut a = a0;
+    // sub-steps of at most max_sub (1 + 1e-6): the factor keeps the 2⁻³⁰ s time grid (1e-7 of
+    // a 0.01 s step) and ulp-level changes of h from changing their number
+    let n_sub = ((h / max_sub * (1.0 - 1e-6)).ceil() as usize).clamp(1, MAX_SUBSTEPS);
     let hs = h / n_sub as f64;
     let mut load = |t: f64, zq: &[f64], zv: &[f64], f: &mut [f64]| -> Result<(), ModelError> {
         let mut ys = [0.0; N_SLOW];
