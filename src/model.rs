@@ -79,6 +79,23 @@ pub struct Helicopter {
     pub shear: WindShear,
 }
 
+/// What the two rotors are called with at a state (see [`Helicopter::rotor_inputs`]).
+#[derive(Debug, Clone, Copy)]
+pub struct RotorInputs {
+    pub main: RotorKinematics,
+    pub main_pitch: PitchInput,
+    pub tail: RotorKinematics,
+    pub tail_pitch: PitchInput,
+    pub angles: BladeAngles,
+    pub air: Air,
+    /// Body-axes velocity relative to the air, m/s.
+    pub v_air: Vector3<f64>,
+    /// Gravity in body axes, m/s².
+    pub g_b: Vector3<f64>,
+    /// Body-to-NED rotation.
+    pub c_bn: Matrix3<f64>,
+}
+
 /// The rotors' part of one evaluation (see [`Helicopter::rotor_part`]).
 struct RotorPart { main: RotorLoads, tail: RotorLoads, angles: BladeAngles, air: Air, v_air: Vector3<f64>, g_b: Vector3<f64>, c_bn: Matrix3<f64> }
 
@@ -245,10 +262,9 @@ impl Helicopter {
         }
     }
 
-    /// Both rotors' loads at a state (MODEL.md §3-5): the air data, the kinematics of each hub,
-    /// the blade angles from the sticks. Everything of [`Helicopter::eval_shear`] that the blade
-    /// modes' loads depend on.
-    fn rotor_part(&self, x: &StateVec, sticks: &Sticks, wind_ext: &Vector3<f64>, shear: bool) -> RotorPart {
+    /// What both rotors are called with at a state (MODEL.md §3-5): the air data, the
+    /// kinematics of each hub in its rotor frame, the blade angles from the sticks.
+    pub fn rotor_inputs(&self, x: &StateVec, sticks: &Sticks, wind_ext: &Vector3<f64>, shear: bool) -> RotorInputs {
         let vb = Vector3::new(x[0], x[1], x[2]);
         let rates = Vector3::new(x[3], x[4], x[5]);
         let (phi, theta, psi) = (x[6], x[7], x[8]);
@@ -266,12 +282,23 @@ impl Helicopter {
             density: air.density,
             speed_of_sound: air.speed_of_sound,
         };
-        let main = self.main.loads(&kin(&self.main), &PitchInput { theta0: angles.theta0, a1c: angles.a1c, b1c: angles.b1c },
-            &x[ix::FLAP..ix::FLAP + 3], &x[ix::FLAP_D..ix::FLAP_D + 3], &x[ix::LAM..ix::LAM + 3]);
+        RotorInputs {
+            main: kin(&self.main),
+            main_pitch: PitchInput { theta0: angles.theta0, a1c: angles.a1c, b1c: angles.b1c },
+            tail: kin(&self.tail),
+            tail_pitch: PitchInput { theta0: angles.theta0_tail, a1c: 0.0, b1c: 0.0 },
+            angles, air, v_air, g_b, c_bn,
+        }
+    }
+
+    /// Both rotors' loads at a state: everything of [`Helicopter::eval_shear`] that the blade
+    /// modes' loads depend on.
+    fn rotor_part(&self, x: &StateVec, sticks: &Sticks, wind_ext: &Vector3<f64>, shear: bool) -> RotorPart {
+        let r = self.rotor_inputs(x, sticks, wind_ext, shear);
+        let main = self.main.loads(&r.main, &r.main_pitch, &x[ix::FLAP..ix::FLAP + 3], &x[ix::FLAP_D..ix::FLAP_D + 3], &x[ix::LAM..ix::LAM + 3]);
         let lam_t = [x[ix::LAM_T], 0.0, 0.0];
-        let tail = self.tail.loads(&kin(&self.tail), &PitchInput { theta0: angles.theta0_tail, a1c: 0.0, b1c: 0.0 },
-            &x[ix::FLAP_T..ix::FLAP_T + 3], &x[ix::FLAP_TD..ix::FLAP_TD + 3], &lam_t);
-        RotorPart { main, tail, angles, air, v_air, g_b, c_bn }
+        let tail = self.tail.loads(&r.tail, &r.tail_pitch, &x[ix::FLAP_T..ix::FLAP_T + 3], &x[ix::FLAP_TD..ix::FLAP_TD + 3], &lam_t);
+        RotorPart { main, tail, angles: r.angles, air: r.air, v_air: r.v_air, g_b: r.g_b, c_bn: r.c_bn }
     }
 
     /// The generalized flap forces of both rotors at a state, as [`Helicopter::blade_loads`] of
