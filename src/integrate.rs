@@ -172,6 +172,57 @@ pub struct DpStats {
     pub evaluations: u64,
 }
 
+/// Where the first-stage derivative `k1 = f(t, y)` of an FSAL Runge-Kutta pair was evaluated,
+/// if it is valid (MODEL.md §11); shared by [`DormandPrince`] and [`BogackiShampine`], which keep
+/// `k1` itself among their stage buffers.
+#[derive(Debug, Clone)]
+struct FsalPoint { valid: bool, t: f64, y: Vec<f64> }
+
+impl FsalPoint {
+    fn new(n: usize) -> Self { FsalPoint { valid: false, t: f64::NAN, y: vec![0.0; n] } }
+
+    fn invalidate(&mut self) { self.valid = false; }
+
+    /// `k1` now holds f(t, y).
+    fn at(&mut self, t: f64, y: &[f64]) {
+        self.y.copy_from_slice(y);
+        self.t = t;
+        self.valid = true;
+    }
+
+    /// Take `k1_new = f(t, y)` from the caller into `k1`; invalid if anything is not finite.
+    fn hand_over(&mut self, k1: &mut [f64], t: f64, y: &[f64], k1_new: &[f64]) {
+        if t.is_finite() && y.iter().chain(k1_new).all(|v| v.is_finite()) {
+            k1.copy_from_slice(k1_new);
+            self.at(t, y);
+        } else {
+            self.valid = false;
+        }
+    }
+
+    /// Make `k1 = f(t, y)` valid, evaluating `f` (and counting it) unless it is already there
+    /// (same `t`, bitwise same `y`).
+    fn ensure<E, F>(&mut self, k1: &mut [f64], stats: &mut DpStats, f: &mut F, t: f64, y: &[f64]) -> Result<(), StepError<E>>
+    where
+        F: FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
+    {
+        if self.valid && self.t == t && self.y[..] == y[..] {
+            return Ok(());
+        }
+        self.valid = false;
+        if !y.iter().all(|v| v.is_finite()) {
+            return Err(StepError::NonFinite { t });
+        }
+        stats.evaluations += 1;
+        f(t, y, k1).map_err(StepError::Model)?;
+        if !k1.iter().all(|v| v.is_finite()) {
+            return Err(StepError::NonFinite { t });
+        }
+        self.at(t, y);
+        Ok(())
+    }
+}
+
 /// Adaptive Dormand-Prince 5(4) integrator with dense output (MODEL.md §11).
 ///
 /// Only forward integration (`t_end > t`) is supported.
@@ -200,10 +251,8 @@ pub struct DormandPrince {
     h_prop: f64,
     /// Previous accepted error (PI controller memory).
     err_old: f64,
-    /// `k1` holds f(t_fsal, y_last).
-    fsal_valid: bool,
-    t_fsal: f64,
-    y_last: Vec<f64>,
+    /// Where `k1` was evaluated, if it is valid.
+    fsal: FsalPoint,
     k1: Vec<f64>,
     k2: Vec<f64>,
     k3: Vec<f64>,
@@ -250,9 +299,7 @@ impl DormandPrince {
             n,
             h_prop: 0.0,
             err_old: 1e-4,
-            fsal_valid: false,
-            t_fsal: f64::NAN,
-            y_last: z(),
+            fsal: FsalPoint::new(n),
             k1: z(),
             k2: z(),
             k3: z(),
@@ -305,18 +352,7 @@ impl DormandPrince {
     where
         F: FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
     {
-        loop {
-            let tiny = 1e-12 * t.abs().max(1.0);
-            let rem = t_end - *t;
-            if rem.abs() <= tiny {
-                *t = t_end;
-                return Ok(());
-            }
-            if rem < 0.0 {
-                return Ok(());
-            }
-            self.step(f, t, y, t_end)?;
-        }
+        integrate_to(self, f, t, y, t_end)
     }
 
     /// Take one adaptive (accepted) step from `(*t, y)` not beyond `t_end` and return the step
@@ -451,7 +487,7 @@ impl DormandPrince {
     /// Forget the FSAL derivative, the step proposal and the controller memory (MODEL.md §11).
     /// Statistics are kept.
     pub fn reset(&mut self) {
-        self.fsal_valid = false;
+        self.fsal.invalidate();
         self.h_prop = 0.0;
         self.err_old = 1e-4;
     }
@@ -461,7 +497,7 @@ impl DormandPrince {
     /// point). A changed `t`/`y` is also detected automatically (bitwise comparison), a changed
     /// input is not. The step proposal is kept.
     pub fn invalidate(&mut self) {
-        self.fsal_valid = false;
+        self.fsal.invalidate();
     }
 
     /// Hand over the first-stage derivative `k1 = f(t, y)` computed by the caller (for example
@@ -470,14 +506,7 @@ impl DormandPrince {
     /// finite; the caller is responsible for `k1` being exactly `f(t, y)`.
     pub fn set_first_stage(&mut self, t: f64, y: &[f64], k1: &[f64]) {
         assert!(y.len() == self.n && k1.len() == self.n, "state length");
-        if t.is_finite() && y.iter().chain(k1).all(|v| v.is_finite()) {
-            self.y_last.copy_from_slice(y);
-            self.k1.copy_from_slice(k1);
-            self.t_fsal = t;
-            self.fsal_valid = true;
-        } else {
-            self.fsal_valid = false;
-        }
+        self.fsal.hand_over(&mut self.k1, t, y, k1);
     }
 
     /// Make the first-stage derivative `k1 = f(t, y)` valid (evaluating `f` unless the FSAL
@@ -533,22 +562,7 @@ impl DormandPrince {
     where
         F: FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
     {
-        if self.fsal_valid && self.t_fsal == t && self.y_last[..] == y[..] {
-            return Ok(());
-        }
-        self.fsal_valid = false;
-        if !y.iter().all(|v| v.is_finite()) {
-            return Err(StepError::NonFinite { t });
-        }
-        self.stats.evaluations += 1;
-        f(t, y, &mut self.k1).map_err(StepError::Model)?;
-        if !self.k1.iter().all(|v| v.is_finite()) {
-            return Err(StepError::NonFinite { t });
-        }
-        self.y_last.copy_from_slice(y);
-        self.t_fsal = t;
-        self.fsal_valid = true;
-        Ok(())
+        self.fsal.ensure(&mut self.k1, &mut self.stats, f, t, y)
     }
 
     /// Weighted RMS norm over controlled components with scale `atol + rtol·|y_i|`.
@@ -720,10 +734,8 @@ impl DormandPrince {
                     + D7 * self.k7[i]);
         }
         y.copy_from_slice(&self.y_new);
-        self.y_last.copy_from_slice(&self.y_new);
         core::mem::swap(&mut self.k1, &mut self.k7);
-        self.t_fsal = t_new;
-        self.fsal_valid = true;
+        self.fsal.at(t_new, &self.y_new);
         self.last_t0 = t0;
         self.last_h = h;
     }
@@ -797,9 +809,7 @@ pub struct BogackiShampine {
     /// Last accepted error norm (kept for the snapshot's "error memory"; the controller is the
     /// standard one and does not use it).
     err_old: f64,
-    fsal_valid: bool,
-    t_fsal: f64,
-    y_last: Vec<f64>,
+    fsal: FsalPoint,
     k1: Vec<f64>,
     k2: Vec<f64>,
     k3: Vec<f64>,
@@ -832,9 +842,7 @@ impl BogackiShampine {
             n,
             h_prop: 0.0,
             err_old: 1e-4,
-            fsal_valid: false,
-            t_fsal: f64::NAN,
-            y_last: z(),
+            fsal: FsalPoint::new(n),
             k1: z(),
             k2: z(),
             k3: z(),
@@ -862,18 +870,7 @@ impl BogackiShampine {
     where
         F: FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
     {
-        loop {
-            let tiny = 1e-12 * t.abs().max(1.0);
-            let rem = t_end - *t;
-            if rem.abs() <= tiny {
-                *t = t_end;
-                return Ok(());
-            }
-            if rem < 0.0 {
-                return Ok(());
-            }
-            self.step(f, t, y, t_end)?;
-        }
+        integrate_to(self, f, t, y, t_end)
     }
 
     /// One adaptive (accepted) step from `(*t, y)` not beyond `t_end`; returns the step taken
@@ -983,27 +980,20 @@ impl BogackiShampine {
 
     /// Forget the FSAL derivative, the step proposal and the error memory (MODEL.md §11).
     pub fn reset(&mut self) {
-        self.fsal_valid = false;
+        self.fsal.invalidate();
         self.h_prop = 0.0;
         self.err_old = 1e-4;
     }
 
     /// Mark the FSAL derivative invalid (see [`DormandPrince::invalidate`]).
     pub fn invalidate(&mut self) {
-        self.fsal_valid = false;
+        self.fsal.invalidate();
     }
 
     /// Hand over `k1 = f(t, y)` computed by the caller (see [`DormandPrince::set_first_stage`]).
     pub fn set_first_stage(&mut self, t: f64, y: &[f64], k1: &[f64]) {
         assert!(y.len() == self.n && k1.len() == self.n, "state length");
-        if t.is_finite() && y.iter().chain(k1).all(|v| v.is_finite()) {
-            self.y_last.copy_from_slice(y);
-            self.k1.copy_from_slice(k1);
-            self.t_fsal = t;
-            self.fsal_valid = true;
-        } else {
-            self.fsal_valid = false;
-        }
+        self.fsal.hand_over(&mut self.k1, t, y, k1);
     }
 
     /// Make `k1 = f(t, y)` valid (evaluating `f` unless the FSAL derivative is at that point)
@@ -1051,22 +1041,7 @@ impl BogackiShampine {
     where
         F: FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
     {
-        if self.fsal_valid && self.t_fsal == t && self.y_last[..] == y[..] {
-            return Ok(());
-        }
-        self.fsal_valid = false;
-        if !y.iter().all(|v| v.is_finite()) {
-            return Err(StepError::NonFinite { t });
-        }
-        self.stats.evaluations += 1;
-        f(t, y, &mut self.k1).map_err(StepError::Model)?;
-        if !self.k1.iter().all(|v| v.is_finite()) {
-            return Err(StepError::NonFinite { t });
-        }
-        self.y_last.copy_from_slice(y);
-        self.t_fsal = t;
-        self.fsal_valid = true;
-        Ok(())
+        self.fsal.ensure(&mut self.k1, &mut self.stats, f, t, y)
     }
 
     fn norm(&self, v: &[f64], y: &[f64]) -> f64 {
@@ -1155,10 +1130,8 @@ impl BogackiShampine {
             self.d_f1[i] = h * self.k4[i];
         }
         y.copy_from_slice(&self.y_new);
-        self.y_last.copy_from_slice(&self.y_new);
         core::mem::swap(&mut self.k1, &mut self.k4);
-        self.t_fsal = t_new;
-        self.fsal_valid = true;
+        self.fsal.at(t_new, &self.y_new);
         self.last_t0 = t0;
         self.last_h = h;
     }
@@ -1189,6 +1162,26 @@ pub trait EmbeddedPair {
     fn set_proposed_step(&mut self, h: f64);
     /// The largest step size.
     fn max_step(&self) -> f64;
+}
+
+/// Adaptive steps of a pair from `*t` until it lands exactly on `t_end` (MODEL.md §11); the
+/// `integrate` of [`DormandPrince`] and [`BogackiShampine`].
+fn integrate_to<R: EmbeddedPair, E, F>(rk: &mut R, f: &mut F, t: &mut f64, y: &mut [f64], t_end: f64) -> Result<(), StepError<E>>
+where
+    F: FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
+{
+    loop {
+        let tiny = 1e-12 * t.abs().max(1.0);
+        let rem = t_end - *t;
+        if rem.abs() <= tiny {
+            *t = t_end;
+            return Ok(());
+        }
+        if rem < 0.0 {
+            return Ok(());
+        }
+        rk.step(f, t, y, t_end)?;
+    }
 }
 
 macro_rules! embedded_pair {
