@@ -68,6 +68,15 @@ pub enum IntegratorKind {
 impl IntegratorKind {
     /// Whether the blade modes are integrated by Newmark (the staggered schemes).
     pub fn staggered(self) -> bool { self != IntegratorKind::DormandPrince }
+    /// The scheme of the FMU's `integrator` parameter (0, 1, 2), `None` for other values.
+    pub fn from_index(i: i32) -> Option<IntegratorKind> {
+        match i {
+            0 => Some(IntegratorKind::NewmarkDormandPrince),
+            1 => Some(IntegratorKind::DormandPrince),
+            2 => Some(IntegratorKind::NewmarkBogackiShampine),
+            _ => None,
+        }
+    }
 }
 
 /// The model's parameters, SI units. Names follow the FMU's variables.
@@ -331,10 +340,19 @@ pub struct Simulation {
     load_jac: LoadJacobians,
     /// The slow-state derivative at the start of the last staggered step and its time (`None`
     /// after a change of inputs, a restart or the shear onset).
-    prev_k1: Option<(f64, [f64; N_SLOW])>,
-    /// The linearised loads' error at the end of the last staggered step of integrator 2 (true
-    /// minus linearised generalized loads) and that step's length.
-    prev_defect: Option<(f64, [f64; N_BLADE])>,
+    /// What the staggered predictors carry from the last step.
+    history: StepHistory,
+}
+
+/// What the staggered schemes' predictors carry from one step to the next; dropped at every
+/// input change, at the shear onset and on reset (MODEL.md §11).
+#[derive(Debug, Clone, Copy, Default)]
+struct StepHistory {
+    /// The slow-state derivative at the start of the last step and its time.
+    k1: Option<(f64, [f64; N_SLOW])>,
+    /// Integrator 2's linearised-load defect at the end of the last step (true minus linearised
+    /// generalized loads) and that step's length.
+    defect: Option<(f64, [f64; N_BLADE])>,
 }
 
 /// `∂Q/∂z`, `∂Q/∂ż` (N_BLADE × N_BLADE) and `∂Q/∂y` (N_BLADE × N_SLOW, y the slow states) of the
@@ -379,8 +397,7 @@ impl Simulation {
             params, heli, t: quantize_time(start_time), t_requested: start_time, x: x0, blade_acc: [0.0; N_BLADE], inputs: Inputs::default(), trim_sticks,
             rk, newmark, start_time, x0, outputs: Outputs::default(), nodes: Vec::with_capacity(MAX_SUBSTEPS + 1), trim_info, last_eval: None,
             load_jac: LoadJacobians { kx: [0.0; N_BLADE * N_BLADE], cx: [0.0; N_BLADE * N_BLADE], fy: [0.0; N_BLADE * N_SLOW] },
-            prev_k1: None,
-            prev_defect: None,
+            history: StepHistory::default(),
         };
         if sim.params.integrator.staggered() {
             sim.set_load_jacobians();
@@ -451,8 +468,7 @@ impl Simulation {
         if inputs != self.inputs {
             self.inputs = inputs;
             self.rk.invalidate();
-            self.prev_k1 = None;
-            self.prev_defect = None;
+            self.history = StepHistory::default();
             // the flap accelerations jump with the blade pitch: Newmark restarts from them
             self.init_blade_acceleration();
             self.refresh();
@@ -481,12 +497,12 @@ impl Simulation {
         if t_end < self.t - 1e-12 * self.t.abs().max(1.0) {
             return Err(ModelError::Integration(format!("cannot integrate backwards from t = {} to {t_end}", self.t)));
         }
-        let saved = (self.t, self.x, self.blade_acc, self.rk.proposed_step(), self.rk.error_memory(), self.prev_k1, self.prev_defect);
+        let saved = (self.t, self.x, self.blade_acc, self.rk.proposed_step(), self.rk.error_memory(), self.history);
         let result = self.advance_segments(t_end);
         match result {
             Ok(()) => { self.t_requested = t_requested; self.refresh(); Ok(()) }
             Err(e) => {
-                self.t = saved.0; self.x = saved.1; self.blade_acc = saved.2; self.prev_k1 = saved.5; self.prev_defect = saved.6;
+                self.t = saved.0; self.x = saved.1; self.blade_acc = saved.2; self.history = saved.5;
                 self.rk.set_proposed_step(saved.3); self.rk.set_error_memory(saved.4);
                 self.rk.invalidate();
                 self.last_eval = None;
@@ -503,8 +519,7 @@ impl Simulation {
         if has_shear && self.t < onset && t_end > onset {
             self.advance_segment(onset, false)?;
             self.rk.invalidate();
-            self.prev_k1 = None;
-            self.prev_defect = None;
+            self.history = StepHistory::default();
             self.init_blade_acceleration_shear(true);
             self.advance_segment(t_end, true)
         } else {
@@ -557,7 +572,7 @@ impl Simulation {
         let wind = self.wind_ext();
         let mut st = Staggered {
             heli: &self.heli, newmark: &mut self.newmark, nodes: &mut self.nodes, t: &mut self.t, x: &mut self.x,
-            blade_acc: &mut self.blade_acc, last_eval: &mut self.last_eval, jac: &self.load_jac, prev_k1: &mut self.prev_k1, prev_defect: &mut self.prev_defect,
+            blade_acc: &mut self.blade_acc, last_eval: &mut self.last_eval, jac: &self.load_jac, history: &mut self.history,
             inputs: self.inputs, sticks, wind, shear, max_sub: self.params.newmark_max_step,
         };
         match &mut self.rk {
@@ -600,8 +615,8 @@ impl Simulation {
             time: self.t, requested_time: self.t_requested, state: self.x.to_vec(), blade_acceleration: self.blade_acc.to_vec(), inputs: self.inputs,
             trim_sticks: self.trim_sticks, proposed_step: self.rk.proposed_step(), error_memory: self.rk.error_memory(),
             start_time: self.start_time, initial_state: self.x0.to_vec(), parameters: self.params.clone(),
-            previous_first_stage: self.prev_k1.map(|(t, k)| (t, k.to_vec())),
-            previous_defect: self.prev_defect.map(|(h, d)| (h, d.to_vec())),
+            previous_first_stage: self.history.k1.map(|(t, k)| (t, k.to_vec())),
+            previous_defect: self.history.defect.map(|(h, d)| (h, d.to_vec())),
         }
     }
 
@@ -625,11 +640,12 @@ impl Simulation {
                 }
             }
         }
-        let prev_k1 = history::<N_SLOW>(&s.previous_first_stage, "previous first stage")?;
-        let prev_defect = history::<N_BLADE>(&s.previous_defect, "previous defect")?;
+        let history = StepHistory {
+            k1: history::<N_SLOW>(&s.previous_first_stage, "previous first stage")?,
+            defect: history::<N_BLADE>(&s.previous_defect, "previous defect")?,
+        };
         self.t = s.time; self.t_requested = s.requested_time; self.x = x; self.blade_acc = a; self.inputs = s.inputs; self.trim_sticks = s.trim_sticks;
-        self.prev_k1 = prev_k1;
-        self.prev_defect = prev_defect;
+        self.history = history;
         self.start_time = s.start_time; self.x0 = x0;
         self.last_eval = None;
         self.rk.set_proposed_step(s.proposed_step);
@@ -664,8 +680,7 @@ impl Simulation {
         self.x = self.x0;
         self.inputs = Inputs::default();
         self.last_eval = None;
-        self.prev_k1 = None;
-        self.prev_defect = None;
+        self.history = StepHistory::default();
         self.rk.reset();
         self.rk.set_proposed_step(0.0);
         self.init_blade_acceleration();
@@ -684,8 +699,7 @@ struct Staggered<'a> {
     blade_acc: &'a mut [f64; N_BLADE],
     last_eval: &'a mut Option<CachedEval>,
     jac: &'a LoadJacobians,
-    prev_k1: &'a mut Option<(f64, [f64; N_SLOW])>,
-    prev_defect: &'a mut Option<(f64, [f64; N_BLADE])>,
+    history: &'a mut StepHistory,
     inputs: Inputs,
     sticks: Sticks,
     wind: Vector3<f64>,
@@ -817,19 +831,19 @@ impl Staggered<'_> {
             let (e0, k1) = self.model_at_start(rk)?;
             // the loads' curvature along the trajectory, which the linearisation misses: the last
             // step's end defect, growing as τ² (none after a restart)
-            let defect = match self.prev_defect.as_ref() { Some((hp, d)) if *hp > 0.0 => Some((*d, 1.0 / (hp * hp))), _ => None };
+            let defect = match self.history.defect.as_ref() { Some((hp, d)) if *hp > 0.0 => Some((*d, 1.0 / (hp * hp))), _ => None };
             let lin = LinearLoads { q0: Helicopter::blade_loads(&e0), z0, y0, t0, defect, jac: self.jac };
             let loads = NewmarkLoads::Linear(&lin);
             // (1) Newmark over [t0, t1] with the slow states extrapolated along the Taylor
             // polynomial y0 + τ k1 + τ²/2 ÿ, the curvature ÿ from the first stages of this step
             // and the last (none after a restart)
             let mut curv = [0.0; N_SLOW];
-            if let Some((tp, kp)) = self.prev_k1.as_ref() {
+            if let Some((tp, kp)) = self.history.k1.as_ref() {
                 if *tp < t0 {
                     for i in 0..N_SLOW { curv[i] = (k1[i] - kp[i]) / (t0 - tp); }
                 }
             }
-            *self.prev_k1 = Some((t0, k1));
+            self.history.k1 = Some((t0, k1));
             let extrapolated = |tt: f64, ys: &mut [f64; N_SLOW]| {
                 let d = tt - t0;
                 for i in 0..N_SLOW { ys[i] = y0[i] + d * (k1[i] + 0.5 * d * curv[i]); }
@@ -870,7 +884,7 @@ impl Staggered<'_> {
                 let qt = Helicopter::blade_loads(&end);
                 let mut d = [0.0; N_BLADE];
                 for i in 0..N_BLADE { d[i] = qt[i] - ql[i]; }
-                *self.prev_defect = if d.iter().all(|v| v.is_finite()) { Some((*self.t - t0, d)) } else { None };
+                self.history.defect = if d.iter().all(|v| v.is_finite()) { Some((*self.t - t0, d)) } else { None };
             }
             // Newmark continues from the true blade accelerations at the new point
             *self.blade_acc = if end.dx.iter().all(|v| v.is_finite()) { blade_acceleration(&end) } else { a1 };

@@ -69,7 +69,7 @@ impl Args {
 }
 
 fn integrator_kind(i: i32) -> IntegratorKind {
-    match i { 1 => IntegratorKind::DormandPrince, 2 => IntegratorKind::NewmarkBogackiShampine, _ => IntegratorKind::NewmarkDormandPrince }
+    IntegratorKind::from_index(i).unwrap_or(IntegratorKind::NewmarkDormandPrince)
 }
 
 // ------------------------------------------------------------------------------------ rtf

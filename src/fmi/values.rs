@@ -64,14 +64,9 @@ impl Values {
     /// same kind of error as `Parameters::validate`).
     pub fn parameters(&self) -> Result<Parameters, ModelError> {
         let mut p = self.params.clone();
-        p.integrator = match self.integrator {
-            0 => IntegratorKind::NewmarkDormandPrince,
-            1 => IntegratorKind::DormandPrince,
-            2 => IntegratorKind::NewmarkBogackiShampine,
-            other => {
-                return Err(ModelError::ParameterOutOfRange { name: "integrator", value: other as f64, min: 0.0, max: 2.0 })
-            }
-        };
+        p.integrator = IntegratorKind::from_index(self.integrator).ok_or(ModelError::ParameterOutOfRange {
+            name: "integrator", value: self.integrator as f64, min: 0.0, max: 2.0,
+        })?;
         Ok(p)
     }
 
