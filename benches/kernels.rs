@@ -62,7 +62,9 @@ fn trim_newton(c: &mut Criterion) {
     let sim = model::trimmed(10, 20, IntegratorKind::NewmarkDormandPrince);
     let cond = TrimCondition::level(51.44, 1600.2);
     c.bench_function("trim_newton_100kt", |b| {
-        b.iter(|| black_box(trim::trim(sim.helicopter(), black_box(&cond), TrimMethod::Newton).expect("trim")))
+        b.iter(|| {
+            black_box(trim::trim(sim.helicopter(), black_box(&cond), TrimMethod::LevenbergMarquardt).expect("trim"))
+        })
     });
 }
 

@@ -144,12 +144,18 @@ def damper_run(make, start, closed, n=1000):
 
 @pytest.mark.parametrize("config", list(DAMPER_CONFIGS))
 def test_rate_damper_damps_the_collective_step_response(make, config):
-    """Measured open/closed with the default gains k_p, k_q, k_r = 15, 100, 100 %/(rad/s):
-    rigid-coarse: peak |p| 7.3, |q| 15, |r| 16; excursion theta 4.5, phi 10, psi 13;
-    elastic-default: peak |p| 2.0, |q| 8.8, |r| 91; excursion theta 14, phi 19, psi 158;
-    elastic-realtime (integrator 2): the same to two digits (|r| 90.5).
-    (Elastic blades: k_p >= 30 destabilizes a roll oscillation of about 6 Hz, also with
-    0.0025 s steps, so it is the model's roll mode under rate feedback, not the coupling delay.)"""
+    """Measured open/closed with the default gains k_p, k_q, k_r = 15, 100, 100 %/(rad/s), peak
+    rate (deg/s) and attitude excursion (deg) open -> closed:
+    rigid-coarse: |q| 0.89 -> 0.31, theta 3.6 -> 0.78; |p| 0.57 -> 0.49, phi 1.8 -> 1.5,
+    |r| 0.49 -> 0.22, psi 1.4 -> 0.63;
+    elastic-default: |q| 13.9 -> 0.67, theta 24.8 -> 1.0; |p| 2.7 -> 2.4, phi 10 -> 4.2,
+    |r| 3.2 -> 0.68, psi 8.0 -> 2.2; elastic-realtime (integrator 2): the same to two digits.
+    With GenHel's crossfeeds (collective -> lateral cyclic, pedal and longitudinal cyclic) the
+    collective step excites pitch: there the damper must cut the excursion at least 3x and the
+    peak rate 1.5x; roll and yaw, which the crossfeeds keep nearly still open-loop, it must not
+    excite (ratio >= 1). (Elastic blades: k_p >= 30 destabilizes a roll oscillation of about
+    6 Hz, also with 0.0025 s steps, so it is the model's roll mode under rate feedback, not the
+    coupling delay.)"""
     y_open = damper_run(make, DAMPER_CONFIGS[config], False)
     y_closed = damper_run(make, DAMPER_CONFIGS[config], True)
     i = {n: k for k, n in enumerate(SIGNALS + STICKS)}
@@ -159,10 +165,10 @@ def test_rate_damper_damps_the_collective_step_response(make, config):
     for n in ("theta", "phi", "psi"):
         ratios[n] = np.ptp(y_open[:, i[n]]) / np.ptp(y_closed[:, i[n]])
     print(f"{config} open/closed: " + ", ".join(f"{n} {r:.1f}" for n, r in ratios.items()))
-    for n in ("theta", "phi", "psi"):
-        assert ratios[n] >= 3.0, f"{n}: excursion open/closed = {ratios[n]:.2f} < 3"
-    for n in ("p", "q", "r"):
-        assert ratios[n] >= 1.5, f"{n}: peak open/closed = {ratios[n]:.2f} < 1.5"
+    assert ratios["theta"] >= 3.0, f"theta: excursion open/closed = {ratios['theta']:.2f} < 3"
+    assert ratios["q"] >= 1.5, f"q: peak open/closed = {ratios['q']:.2f} < 1.5"
+    for n in ("phi", "psi", "p", "r"):
+        assert ratios[n] >= 1.0, f"{n}: the damper excites it (open/closed = {ratios[n]:.2f})"
     # the controller acted (small stick, of the order of a SAS authority), the open loop did not
     assert np.all(y_open[:, [i[u] for u in STICKS]] == 0.0)
     assert 0.2 < np.abs(y_closed[:, i["longitudinal_delta"]]).max() < 10.0

@@ -63,7 +63,8 @@ def test_scenario_through_the_fmu_equals_the_cli(make_heli, cli_runs, scenario, 
     cli = read_csv(cli_runs[scenario] / f"{case}.csv")
     assert cli.shape == fmu.shape
     scale = np.maximum(np.max(np.abs(cli), axis=0) - np.min(cli, axis=0), 1e-6)
-    err = np.abs(fmu - cli) / scale
+    # the CLI's CSV holds 10 significant digits ({:.9e}): half its last digit is the print's
+    err = np.maximum(np.abs(fmu - cli) - 5e-10 * np.abs(cli), 0.0) / scale
     worst = np.unravel_index(np.argmax(err), err.shape)
     assert err[worst] < 1e-8, (
         f"{scenario}/{case}: {SIGNALS[worst[1]]} at step {worst[0]}: FMU {fmu[worst]!r} vs CLI {cli[worst]!r}")

@@ -22,11 +22,21 @@ def rows(name):
 
 
 def station(fs, wl, bl=0.0):
-    """Aircraft station (in) to a point relative to the reference CG (m), docs/model.md §2."""
+    """Aircraft station (in) to a point relative to the body origin (m), docs/model.md §2."""
     return [(CG_FS - fs) * IN, -bl * IN, (CG_WL - wl) * IN]
 
 
-CG_FS, CG_WL = 358.0, 248.2
+# GenHel (J-GenHel H60_constants.jl): the aircraft CG at FS 358.0 / WL 248.2 includes the four
+# main-rotor blades (WBLADE = 256.9 lb each, at the hub FS 341.25 / WL 315.0); GenHel's rigid body
+# is the aircraft without them (WEIGHTNR = WEIGHT - NB*WBLADE, its CG FSCGB / WLCGB), and the
+# blades' loads, inertial ones included, reach it through the hub. The body origin here is that
+# rigid body's CG, so that the blades are counted once (docs/model.md §7).
+GW_LB, WBLADE_LB, NB_MR, FS_MR, WL_MR = 16000.0, 256.9, 4, 341.25, 315.0
+AIRCRAFT_CG_FS, AIRCRAFT_CG_WL = 358.0, 248.2
+W_NR = GW_LB - NB_MR * WBLADE_LB
+CG_FS = (GW_LB * AIRCRAFT_CG_FS - NB_MR * WBLADE_LB * FS_MR) / W_NR
+CG_WL = (GW_LB * AIRCRAFT_CG_WL - NB_MR * WBLADE_LB * WL_MR) / W_NR
+LB = 0.45359237
 src_params = "uh60a_model_parameters.csv: terragord7/J-GenHel H60_constants.jl (Howlett NASA CR-166309), Hilbert NASA TM-85890"
 
 # --- blade structure -------------------------------------------------------------------------
@@ -142,15 +152,22 @@ def sample(axis, pct, col):
     return next(float(r[col]) for r in mixrow if r["axis"] == axis and float(r["stick_percent"]) == pct)
 def slope(axis, col):
     return (sample(axis, 100, col) - sample(axis, 0, col)) / 100.0
+# GenHel's mixing (J-GenHel control_mixing.jl) as the samples give it: out1 is the lateral cyclic
+# A1c (the cos(psi + dpsi) term) with the lateral stick 0 % = full left; out2 is the longitudinal
+# cyclic B1c (the sin(psi + dpsi) term) itself, with the longitudinal stick measured from FULL
+# FORWARD (0 % = full forward: B1c = -16.9 deg, forward disc tilt; 100 % = full aft: +12.7 deg),
+# and collective up adds forward cyclic (out2 +0.13, -2.13, -4.39 deg at 0/50/100 % collective).
+# Our longitudinal stick L (100 % = full forward) is the samples' 100 - L: B1c(L) = out2(100 - L),
+# which keeps the 50 % bias and both crossfeeds as GenHel has them (docs/model.md §9).
 rigging = {
     "source": src_mix + " Linear fits through the 0/50/100 % samples (the mixing is linear).",
-    "convention": "stick percent: collective 0 = full down; lateral 100 = full right; longitudinal 100 = full forward; pedal 100 = full right. Blade angles in deg: theta = theta0 + twist + A1c cos(psi+dpsi) + B1c sin(psi+dpsi), psi from the tail in the direction of rotation. A1c = out1 and B1c = -out2 of the samples (sign chosen so that right stick tilts the disc right and forward stick tilts it forward; checked by tests).",
+    "convention": "stick percent: collective 0 = full down; lateral 100 = full right; longitudinal 100 = full forward; pedal 100 = full right. Blade angles in deg: theta = theta0 + twist + A1c cos(psi+dpsi) + B1c sin(psi+dpsi), psi from the tail in the direction of rotation. A1c = out1 of the samples (their lateral stick runs left to right as ours); B1c = out2 with the samples' longitudinal stick = 100 - ours (the samples measure it from full forward); collective and pedal run as ours. Main-rotor theta0 at the root of the twist table; tail-rotor theta0 is GenHel's collective before its pitch bias (tail_rotor.pitch_bias_deg).",
     "stick_travel_in": {"collective": 10.0, "lateral": 10.0, "longitudinal": 10.0, "pedal": 5.38},
     "theta0_main_deg": {"at_50": sample("col", 50, "theta0_MR_deg"), "per_pct_collective": slope("col", "theta0_MR_deg")},
     "a1c_deg": {"at_50": sample("lat", 50, "out1_cyclic_deg"), "per_pct_lateral": slope("lat", "out1_cyclic_deg"),
                  "per_pct_collective": slope("col", "out1_cyclic_deg")},
-    "b1c_deg": {"at_50": -sample("lon", 50, "out2_cyclic_deg"), "per_pct_longitudinal": -slope("lon", "out2_cyclic_deg"),
-                 "per_pct_collective": -slope("col", "out2_cyclic_deg"), "per_pct_pedal": -slope("ped", "out2_cyclic_deg")},
+    "b1c_deg": {"at_50": sample("lon", 50, "out2_cyclic_deg"), "per_pct_longitudinal": -slope("lon", "out2_cyclic_deg"),
+                 "per_pct_collective": slope("col", "out2_cyclic_deg"), "per_pct_pedal": slope("ped", "out2_cyclic_deg")},
     "theta0_tail_deg": {"at_50": sample("ped", 50, "theta0_TR_deg"), "per_pct_pedal": slope("ped", "theta0_TR_deg"),
                          "per_pct_collective": slope("col", "theta0_TR_deg")},
 }
@@ -159,9 +176,11 @@ aircraft = {
     "name": "UH-60A Black Hawk",
     "format": "HeliElastic aircraft data, version 1. SI units; each key names its unit; stations converted from FS/WL/BL (in) relative to the reference CG by MODEL.md section 2 (x forward, y right, z down).",
     "mass": {"source": src_params + " (J-GenHel gross weight 16000 lb; paper: 7257.9 kg)",
+             "note": "mass_kg is the gross mass, blades included. The inertia is GenHel's rigid body: the aircraft without the main-rotor blades, about its CG (the body origin, airframe_cg_station_in); the main-rotor blades' mass and inertia enter through the rotor (main_rotor.blade_mass_in_airframe = false). The tail-rotor blades are part of GenHel's rigid body (point masses at the tail-rotor hub; tail_rotor.blade_mass_in_airframe = true).",
              "mass_kg": 7257.9,
              "inertia_kg_m2": {"ixx": 4659 * SLUGFT2, "iyy": 38512 * SLUGFT2, "izz": 36796 * SLUGFT2, "ixz": 1882 * SLUGFT2},
-             "cg_station_in": {"fs": CG_FS, "wl": CG_WL}},
+             "cg_station_in": {"fs": AIRCRAFT_CG_FS, "wl": AIRCRAFT_CG_WL},
+             "airframe_cg_station_in": {"fs": CG_FS, "wl": CG_WL}},
     "main_rotor": {
         "source": src_params,
         "position_m": station(341.25, 315.0),
@@ -169,24 +188,28 @@ aircraft = {
         "rotation": "ccw_from_above",
         "blades": 4, "radius_m": 26.83 * FT, "chord_m": 1.73 * FT,
         "hinge_offset_m": 1.25 * FT, "root_cutout_m": (1.25 + 2.25) * FT, "tip_loss_b": 0.97,
+        "tip_loss_note": "tip loss removes lift beyond B R, not drag: the profile drag is integrated to the tip",
         "twist_r_over_r": [float(r["r_over_R"]) for r in twrow], "twist_deg": [float(r["twist_deg"]) for r in twrow],
         "twist_source": src_tw,
         "swashplate_phase_deg": -9.7, "delta3_deg": 0.0,
-        "rigid_blade": {"s_beta_kg_m": 86.7 * 14.5939029 * FT, "i_beta_kg_m2": 1512.6 * SLUGFT2, "spring_n_m_per_rad": 0.0},
+        "rigid_blade": {"mass_kg": WBLADE_LB * LB, "s_beta_kg_m": 86.7 * 14.5939029 * FT, "i_beta_kg_m2": 1512.6 * SLUGFT2, "spring_n_m_per_rad": 0.0},
+        "blade_mass_in_airframe": False,
         "structural_damping_ratio": 0.0,
         "airfoil": "sc1095",
     },
     "blade_structure": blade_structure,
     "tail_rotor": {
-        "source": src_params + ". Root cut-out not in the sources: 0.15 R assumed. S_beta from I_beta assuming a uniform blade (S = 1.5 I / R).",
+        "source": src_params + ". Root cut-out not in the sources: 0.15 R assumed. S_beta and the blade mass from I_beta assuming a uniform blade from the hub (S = 1.5 I / R, m = 3 I / R^2). Collective: GenHel's (Bailey) form references the blade pitch at the root with its linear twist, plus the bias BIASTR = 5 deg (J-GenHel GenHel.jl: THETTR = THETTRC + BIASTR). Fin blockage: GenHel's BVTTR 0.9 in hover, blended as 0.9 + 0.1 (V/30 kt)^2 to BVTTR1 = 1.0 at VBVTTR = 30 kt (V from the body u, w).",
         "position_m": station(732.0, 324.7, -14.0),
         "cant_deg": 20.0, "thrust_direction": "starboard",
         "blades": 4, "radius_m": 5.5 * FT, "chord_m": 0.81 * FT, "rotor_speed_rad_s": 124.62,
         "hinge_offset_m": 0.0, "root_cutout_m": 0.15 * 5.5 * FT, "tip_loss_b": 0.92,
         "twist_deg_per_span": -17.2, "delta3_deg": 35.0,
-        "rigid_blade": {"s_beta_kg_m": 1.5 * 3.1 * SLUGFT2 / (5.5 * FT), "i_beta_kg_m2": 3.1 * SLUGFT2, "spring_n_m_per_rad": 0.0},
+        "rigid_blade": {"mass_kg": 3.0 * 3.1 * SLUGFT2 / (5.5 * FT) ** 2, "s_beta_kg_m": 1.5 * 3.1 * SLUGFT2 / (5.5 * FT), "i_beta_kg_m2": 3.1 * SLUGFT2, "spring_n_m_per_rad": 0.0},
+        "blade_mass_in_airframe": True,
+        "pitch_bias_deg": 5.0,
         "lift_slope_per_rad": 5.73, "drag_d0": 0.0087, "drag_d1": -0.0216, "drag_d2": 0.4, "cl_max": 1.2,
-        "fin_blockage": 0.9,
+        "fin_blockage": {"hover": 0.9, "forward_flight": 1.0, "blend_speed_kt": 30.0},
     },
     "airfoil": airfoil,
     "fuselage": fuselage,

@@ -50,7 +50,7 @@ fn vacuum_rate(rotor: &Rotor, y: &[f64; 6]) -> [f64; 6] {
     let kin = RotorKinematics {
         v_hub: Vector3::zeros(),
         omega_body: Vector3::zeros(),
-        gravity: Vector3::zeros(),
+        acc_hub: Vector3::zeros(),
         density: 0.0,
         speed_of_sound: 340.0,
     };
@@ -169,8 +169,8 @@ fn hover_inflow_is_momentum_theory_and_thrust_balances_weight() {
     let momentum = (ct / 2.0).sqrt();
     let w = p.mass * G;
     // vertical (body z) shares: main rotor, tail rotor (cant), airframe (download), body axes
+    // (the tail rotor's hub force has the fin blockage in it)
     let (ft, _) = h.tail.body_loads(&e.tail);
-    let ft = ft * h.fin_blockage;
     eprintln!("hover: CT = {ct:.6}, λ0 = {lam0:.6}, √(CT/2) = {momentum:.6}, rel. diff {:.2e}; T/W = {:.4}; body-z force shares of W: main {:.4}, tail {:.4}, airframe {:.4}; θ = {:.3}°, φ = {:.3}°; β0 = {:.3}°, β1c = {:.3}°, β1s = {:.3}°; sticks {:?}",
         rel(lam0, momentum), e.main.thrust / w, -e.main_force_body.z / w, -ft.z / w, -e.airframe.force.z / w,
         t.state[7].to_degrees(), t.state[6].to_degrees(),
@@ -257,15 +257,18 @@ fn cyclic_stick_tilts_the_disc_the_right_way() {
             let deg = |q: f64| (tip * q).to_degrees();
             let d = |x: &StateVec, k: usize| x[ix::FLAP + k] - x0[ix::FLAP + k];
             let dir = |x: &StateVec| d(x, 2).atan2(d(x, 1)).to_degrees();
+            // the rotor's pull: its aerodynamic force in body axes (the hub force also carries
+            // the blades' d'Alembert load of the body accelerations the stick step starts)
+            let pull = |e: &helielastic::physics::helicopter::Eval| h.main.frame.transpose() * e.main.aero_force;
             eprintln!("{label}, {v} m/s: +10% long. stick: Δβ1c {:+.3}°, Δβ1s {:+.3}° (max flap at ψ = {:.0}°), rotor X {:.0} → {:.0} N; +10% lat. stick: Δβ1s {:+.3}°, Δβ1c {:+.3}° (max flap at ψ = {:.0}°), rotor Y {:.0} → {:.0} N",
-                deg(d(&xl, 1)), deg(d(&xl, 2)), dir(&xl), base.main_force_body.x, lon.main_force_body.x,
-                deg(d(&xr, 2)), deg(d(&xr, 1)), dir(&xr), base.main_force_body.y, lat.main_force_body.y);
+                deg(d(&xl, 1)), deg(d(&xl, 2)), dir(&xl), pull(&base).x, pull(&lon).x,
+                deg(d(&xr, 2)), deg(d(&xr, 1)), dir(&xr), pull(&base).y, pull(&lat).y);
             // forward stick: the disc tilts forward (q1c > 0: blade up over the tail) and the rotor pulls forward
             assert!(d(&xl, 1) > 0.0);
-            assert!(lon.main_force_body.x > base.main_force_body.x);
+            assert!(pull(&lon).x > pull(&base).x);
             // right stick: the disc tilts right (q1s > 0 is up on the right, ψ = 90°: it decreases) and pulls right
             assert!(d(&xr, 2) < 0.0);
-            assert!(lat.main_force_body.y > base.main_force_body.y);
+            assert!(pull(&lat).y > pull(&base).y);
             // The flap response lags the pitch input by atan((γ/8)/(ν² − 1)): ≈ 85° for the
             // articulated blade (ν = 1.035, γ ≈ 7), so the commanded axis dominates; the 46.39 rad/s
             // blade (ν = 1.73) lags only ≈ 25-35° and tilts mostly cross-axis (physics, not a sign
@@ -376,7 +379,8 @@ fn loads_converge_with_a_smooth_twist() {
     let kin = RotorKinematics {
         v_hub: Vector3::zeros(),
         omega_body: Vector3::zeros(),
-        gravity: Vector3::new(0.0, 0.0, -G),
+        // the hub at rest: its acceleration minus gravity is +g along the (vertical) shaft
+        acc_hub: Vector3::new(0.0, 0.0, G),
         density: e.density,
         speed_of_sound: 334.0,
     };
@@ -410,6 +414,8 @@ fn loads_converge_with_a_smooth_twist() {
                 mode: h.main.mode.clone(),
                 damping_ratio: 0.0,
                 i_rr: h.main.i_rr,
+                blade_mass: h.main.blade_mass,
+                mass_in_airframe: false,
                 airfoil: h.main.airfoil.clone(),
                 nr,
                 nw: 20,
@@ -440,7 +446,7 @@ fn trim_sweep_has_the_collective_bucket_and_power_rise() {
     let mut prev = None;
     let mut rows = Vec::new();
     for &v in &speeds {
-        let t = trim_from(&h, &TrimCondition::level(v, ALT), TrimMethod::Newton, prev.as_ref())
+        let t = trim_from(&h, &TrimCondition::level(v, ALT), TrimMethod::LevenbergMarquardt, prev.as_ref())
             .unwrap_or_else(|e| panic!("trim {v}: {e}"));
         let e = eval(&h, &t.state, &t.sticks);
         rows.push((v, e.angles.theta0.to_degrees(), e.main.torque * OMEGA / 1e3, t.state[7].to_degrees(), t.sticks));
@@ -515,7 +521,7 @@ fn sweep(h: &helielastic::physics::helicopter::Helicopter) -> Vec<(f64, helielas
     let mut out: Vec<(f64, helielastic::trim::Trim)> = Vec::new();
     for k in 0..=7 {
         let v = 10.0 * k as f64;
-        let t = trim_from(h, &TrimCondition::level(v, ALT), TrimMethod::Newton, out.last().map(|x| &x.1))
+        let t = trim_from(h, &TrimCondition::level(v, ALT), TrimMethod::LevenbergMarquardt, out.last().map(|x| &x.1))
             .unwrap_or_else(|e| panic!("trim {v}: {e}"));
         out.push((v, t));
     }
@@ -557,7 +563,7 @@ fn trim_converges_from_the_cold_guess_up_to_70_mps() {
         let h = heli(&params(blade));
         for k in 0..=14 {
             let v = 5.0 * k as f64;
-            if let Err(e) = helielastic::trim::trim(&h, &TrimCondition::level(v, ALT), TrimMethod::Newton) {
+            if let Err(e) = helielastic::trim::trim(&h, &TrimCondition::level(v, ALT), TrimMethod::LevenbergMarquardt) {
                 panic!("{blade:?} at {v} m/s: {e}");
             }
         }
@@ -595,8 +601,8 @@ fn gradient_descent_trim_agrees_with_newton_at_hover() {
     // fraction and per radian: 1e-6-level residuals mean ~1e-5 in stick fraction, 1e-3 %).
     let h = heli(&params(Some(46.39)));
     let c = TrimCondition::level(0.0, 1600.2);
-    let n = helielastic::trim::trim(&h, &c, TrimMethod::Newton).unwrap();
-    let g = helielastic::trim::trim(&h, &c, TrimMethod::Gradient).unwrap();
+    let n = helielastic::trim::trim(&h, &c, TrimMethod::LevenbergMarquardt).unwrap();
+    let g = helielastic::trim::trim(&h, &c, TrimMethod::GradientDescent).unwrap();
     eprintln!(
         "hover trim: Newton {} iterations, gradient {} iterations ({:.2} s)",
         n.iterations, g.iterations, g.seconds

@@ -275,7 +275,10 @@ fn trim_bench(a: &Args) {
     const BLOCK: usize = 20;
     for _ in 0..reps {
         let (t, c, _) = timed(|| {
-            (0..BLOCK).map(|_| trim::trim(heli, &cond, TrimMethod::Newton).expect("trim")).next_back().unwrap()
+            (0..BLOCK)
+                .map(|_| trim::trim(heli, &cond, TrimMethod::LevenbergMarquardt).expect("trim"))
+                .next_back()
+                .unwrap()
         });
         cpu.push(c / BLOCK as f64);
         last = Some(t);
@@ -458,7 +461,7 @@ fn kernel(a: &Args) {
             let sim = model::trimmed(10, 20, IntegratorKind::NewmarkDormandPrince);
             let cond = TrimCondition::level(51.44, 1600.2);
             for _ in 0..n {
-                black_box(trim::trim(sim.helicopter(), &cond, TrimMethod::Newton).expect("trim"));
+                black_box(trim::trim(sim.helicopter(), &cond, TrimMethod::LevenbergMarquardt).expect("trim"));
             }
         }
         "grid-step" => {

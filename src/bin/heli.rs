@@ -23,7 +23,8 @@ USAGE:
 TRIM OPTIONS:
   --speed A:B:STEP     airspeeds in m/s (default 0:70:5); a single value is allowed
   --knots              read --speed in knots instead of m/s
-  --method M           newton (default, Levenberg-Marquardt) or gradient (the paper's gradient descent)
+  --method M           lm (default: Levenberg-Marquardt; `newton`, its old name, is accepted) or
+                       gradient (the paper's gradient descent)
   --blade-frequency W  first flap frequency of the elastic blade, rad/s (default 46.39)
   --rigid              articulated rigid blade instead of the elastic blade
   --nr N               main-rotor span segments (default 10)
@@ -302,7 +303,7 @@ fn speeds(spec: &str, knots: bool) -> Result<Vec<f64>, String> {
 fn trim_cmd(args: &[String]) -> Result<(), String> {
     let mut speed = "0:70:5".to_string();
     let mut knots = false;
-    let mut method = TrimMethod::Newton;
+    let mut method = TrimMethod::LevenbergMarquardt;
     let mut keep_going = false;
     let c = parse_common(args, &mut |opt, it| {
         match opt {
@@ -311,9 +312,9 @@ fn trim_cmd(args: &[String]) -> Result<(), String> {
             "--keep-going" => keep_going = true,
             "--method" => {
                 method = match it.next().map(String::as_str) {
-                    Some("newton") => TrimMethod::Newton,
-                    Some("gradient") => TrimMethod::Gradient,
-                    o => return Err(format!("--method: {o:?}; use newton or gradient")),
+                    Some("lm" | "levenberg-marquardt" | "newton") => TrimMethod::LevenbergMarquardt,
+                    Some("gradient") => TrimMethod::GradientDescent,
+                    o => return Err(format!("--method: {o:?}; use lm (Levenberg-Marquardt) or gradient")),
                 }
             }
             _ => return Ok(false),

@@ -34,14 +34,20 @@ pub struct Inertia {
     pub ixz: f64,
 }
 
+/// Mass data. The body origin is the CG of the rigid airframe, i.e. the aircraft without the
+/// blades that a rotor carries (`blade_mass_in_airframe = false`); `inertia_kg_m2` is that rigid
+/// airframe's about its CG (docs/model.md §7).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct MassData {
+    /// Gross mass, blades included (the FMU parameter `mass` overrides it).
     pub mass_kg: f64,
     pub inertia_kg_m2: Inertia,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct RigidBladeData {
+    /// Mass of one blade, kg.
+    pub mass_kg: f64,
     pub s_beta_kg_m: f64,
     pub i_beta_kg_m2: f64,
     pub spring_n_m_per_rad: f64,
@@ -64,6 +70,9 @@ pub struct MainRotorData {
     pub swashplate_phase_deg: f64,
     pub delta3_deg: f64,
     pub rigid_blade: RigidBladeData,
+    /// The blades' mass and inertia are in the airframe's data (as point masses at the hub);
+    /// false: the rotor carries them (GenHel's main rotor).
+    pub blade_mass_in_airframe: bool,
     pub structural_damping_ratio: f64,
 }
 
@@ -88,12 +97,26 @@ pub struct TailRotorData {
     pub twist_deg_per_span: f64,
     pub delta3_deg: f64,
     pub rigid_blade: RigidBladeData,
+    /// As for the main rotor: true for the UH-60A (GenHel's rigid body holds the tail rotor).
+    pub blade_mass_in_airframe: bool,
+    /// Added to the rigging's tail-rotor collective, which references the blade pitch at the
+    /// root of its linear twist (GenHel's BIASTR), deg.
+    pub pitch_bias_deg: f64,
     pub lift_slope_per_rad: f64,
     pub drag_d0: f64,
     pub drag_d1: f64,
     pub drag_d2: f64,
     pub cl_max: f64,
-    pub fin_blockage: f64,
+    pub fin_blockage: FinBlockageData,
+}
+
+/// The fin's blockage of the tail-rotor thrust (GenHel BVTTR, BVTTR1, VBVTTR): `hover` in hover,
+/// blended quadratically in airspeed to `forward_flight` at `blend_speed_kt`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct FinBlockageData {
+    pub hover: f64,
+    pub forward_flight: f64,
+    pub blend_speed_kt: f64,
 }
 
 /// Blade-section tables in angle of attack (deg) and Mach; `full_range_*` beyond the bounded range.
@@ -246,6 +269,15 @@ impl Aircraft {
         }
         if self.mass.mass_kg <= 0.0 {
             return Err("mass.mass_kg must be positive".into());
+        }
+        for (name, b) in [("main_rotor", &mr.rigid_blade), ("tail_rotor", &self.tail_rotor.rigid_blade)] {
+            if !(b.mass_kg > 0.0 && b.s_beta_kg_m > 0.0 && b.i_beta_kg_m2 > 0.0) {
+                return Err(format!("{name}.rigid_blade: mass_kg, s_beta_kg_m and i_beta_kg_m2 must be positive"));
+            }
+        }
+        let fb = &self.tail_rotor.fin_blockage;
+        if !(fb.hover > 0.0 && fb.forward_flight > 0.0 && fb.blend_speed_kt > 0.0) {
+            return Err("tail_rotor.fin_blockage: hover, forward_flight and blend_speed_kt must be positive".into());
         }
         Ok(())
     }

@@ -1,6 +1,15 @@
 //! The helicopter: rigid 6-DOF fuselage, main rotor with the blade's first flap mode, dynamic
 //! inflow, tail rotor, airframe aerodynamics, ISA and wind (docs/model.md §1-9). `Ẋ = f(X, U, t)`.
 //!
+//! The body accelerations and the flap accelerations of both rotors are solved together as one
+//! linear system `M(q) ẍ = g(x)` at every evaluation (12 unknowns: u̇, v̇, ẇ, ṗ, q̇, ṙ and the six
+//! q̈; docs/model.md §7): the airframe's mass and inertia plus each rotor's generalized mass
+//! ([`Rotor::mass_matrix`]) mapped to the body's accelerations through its hub, so that the
+//! hub's linear and angular acceleration act on the flap modes (S0, S1 terms) and the blades'
+//! d'Alembert loads act on the airframe. The body origin is the CG of the airframe without the
+//! main-rotor blades (GenHel's rigid body); the blades' mass and inertia are counted in the
+//! rotors only.
+//!
 //! ## State vector (SI)
 //! | index | states |
 //! |---|---|
@@ -27,7 +36,7 @@ use crate::physics::fuselage::{Airframe, AirframeLoads, RotorWash};
 use crate::physics::rotor::{PitchInput, Rotor, RotorKinematics, RotorLoads, RotorSpec};
 use crate::physics::tables::Table1;
 use crate::vocabulary::{ModelError, Parameters};
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 pub const N_STATES: usize = 28;
 pub const N_SLOW: usize = 16;
@@ -52,17 +61,49 @@ pub mod ix {
 pub const TAIL_NR: usize = 6;
 pub const TAIL_NW: usize = 8;
 
+/// Unknowns of the coupled acceleration system: body (6), main-rotor flap (3), tail-rotor flap (3).
+const N_COUPLED: usize = 12;
+
+/// GenHel's fin blockage of the tail-rotor thrust: `hover` below `blend_speed`,
+/// `hover + (forward − hover)(V/V_blend)²` up to it, `forward` beyond, V from the body's
+/// air-relative u and w (docs/model.md §4).
+#[derive(Debug, Clone, Copy)]
+pub struct FinBlockage {
+    pub hover: f64,
+    pub forward: f64,
+    /// m/s.
+    pub blend_speed: f64,
+}
+
+impl FinBlockage {
+    /// The factor on the tail rotor's aerodynamic force at the body air velocity `v_air`.
+    pub fn factor(&self, v_air: &Vector3<f64>) -> f64 {
+        let v = v_air.x.hypot(v_air.z);
+        if v >= self.blend_speed {
+            self.forward
+        } else {
+            self.hover + (self.forward - self.hover) * (v / self.blend_speed).powi(2)
+        }
+    }
+}
+
 /// All the fixed parts of the model, built once from the aircraft data and the parameters.
 #[derive(Debug, Clone)]
 pub struct Helicopter {
     pub main: Rotor,
     pub tail: Rotor,
     pub airframe: Airframe,
+    /// Gross mass, blades included, kg.
     pub mass: f64,
+    /// The rigid airframe's mass: the gross mass less the blades whose mass the rotors carry
+    /// (the main rotor's for the UH-60A), kg.
+    pub airframe_mass: f64,
+    /// The rigid airframe's inertia tensor about the body origin (its CG), body axes, kg m².
     pub inertia: Matrix3<f64>,
-    pub inertia_inv: Matrix3<f64>,
     pub rigging: crate::physics::aircraft::RiggingData,
-    pub fin_blockage: f64,
+    /// Added to the rigging's tail-rotor collective (GenHel's BIASTR), rad.
+    pub tail_pitch_bias: f64,
+    pub fin_blockage: FinBlockage,
     pub shear: WindShear,
 }
 
@@ -111,6 +152,15 @@ pub struct Eval {
     pub density: f64,
 }
 
+/// One knot, m/s.
+const KNOT: f64 = 0.514444;
+
+/// A rigid blade's mass and inertia about the rotor centre from its data (mass, Sβ and Iβ
+/// about the hinge at `e`): `(m_b, Iβ + 2e Sβ + e² m_b)`.
+fn rigid_blade_mass(b: &crate::physics::aircraft::RigidBladeData, e: f64) -> (f64, f64) {
+    (b.mass_kg, b.i_beta_kg_m2 + 2.0 * e * b.s_beta_kg_m + e * e * b.mass_kg)
+}
+
 /// Blade structure of the aircraft file in the blade module's form.
 pub fn blade_structure(a: &Aircraft) -> BladeStructure {
     BladeStructure {
@@ -148,8 +198,21 @@ impl Helicopter {
                 mr.rigid_blade.spring_n_m_per_rad,
             )
         };
-        let i_rr: f64 =
-            bs.r_m.windows(2).zip(&bs.mass_per_length).map(|(w, m)| m * (w[1].powi(3) - w[0].powi(3)) / 3.0).sum();
+        // the blade's mass and inertia about the rotor centre: from the distribution for the
+        // elastic blade (consistent with its modal integrals), from the rigid blade's data
+        // (m_b, Sβ, Iβ about the hinge) for the articulated one
+        let (blade_mass, i_rr) = if p.elastic_blade {
+            let integral = |k: i32| -> f64 {
+                bs.r_m
+                    .windows(2)
+                    .zip(&bs.mass_per_length)
+                    .map(|(w, m)| m * (w[1].powi(k + 1) - w[0].powi(k + 1)) / (k + 1) as f64)
+                    .sum()
+            };
+            (integral(0), integral(2))
+        } else {
+            rigid_blade_mass(&mr.rigid_blade, mr.hinge_offset_m)
+        };
         let tilt = mr.shaft_forward_tilt_rad;
         let twist = Table1::new(&mr.twist_r_over_r, &mr.twist_deg);
         let twist_fn = move |a: f64, b: f64| twist.average(a, b).to_radians();
@@ -172,6 +235,8 @@ impl Helicopter {
             mode,
             damping_ratio: mr.structural_damping_ratio,
             i_rr,
+            blade_mass,
+            mass_in_airframe: mr.blade_mass_in_airframe,
             airfoil: Airfoil::from_tables(&a.airfoil).map_err(ModelError::Aircraft)?,
             nr: p.nr as usize,
             nw: p.nw as usize,
@@ -179,7 +244,8 @@ impl Helicopter {
         let tr = &a.tail_rotor;
         let cant = tr.cant_deg.to_radians();
         let tw = tr.twist_deg_per_span.to_radians();
-        let tail_twist = move |a: f64, b: f64| tw * (0.5 * (a + b) - 0.75);
+        // GenHel's (Bailey) tail rotor: linear twist from the root, the collective at the root
+        let tail_twist = move |a: f64, b: f64| tw * 0.5 * (a + b);
         let tail_mode = blade::rigid_mode(
             tr.hinge_offset_m,
             tr.radius_m,
@@ -188,6 +254,7 @@ impl Helicopter {
             tr.rigid_blade.i_beta_kg_m2,
             tr.rigid_blade.spring_n_m_per_rad,
         );
+        let tail_mass = rigid_blade_mass(&tr.rigid_blade, tr.hinge_offset_m);
         let tail = Rotor::new(RotorSpec {
             blades: tr.blades,
             radius: tr.radius_m,
@@ -205,22 +272,42 @@ impl Helicopter {
             uniform_inflow: true,
             mode: tail_mode,
             damping_ratio: 0.0,
-            i_rr: tr.rigid_blade.i_beta_kg_m2,
+            i_rr: tail_mass.1,
+            blade_mass: tail_mass.0,
+            mass_in_airframe: tr.blade_mass_in_airframe,
             airfoil: Airfoil::tail_linear(a),
             nr: TAIL_NR,
             nw: TAIL_NW,
         });
         let i = &a.mass.inertia_kg_m2;
         let inertia = Matrix3::new(i.ixx, 0.0, -i.ixz, 0.0, i.iyy, 0.0, -i.ixz, 0.0, i.izz);
+        if inertia.cholesky().is_none() {
+            return Err(ModelError::Aircraft("mass.inertia_kg_m2: the inertia tensor is not positive definite".into()));
+        }
+        let carried = |r: &Rotor| if r.mass_in_airframe { 0.0 } else { r.blades as f64 * r.blade_mass };
+        let airframe_mass = p.mass - carried(&main) - carried(&tail);
+        if !(airframe_mass > 0.0) {
+            return Err(ModelError::Aircraft(format!(
+                "mass {} kg does not exceed the rotor blades' {} kg",
+                p.mass,
+                p.mass - airframe_mass
+            )));
+        }
+        let fb = &tr.fin_blockage;
         Ok(Helicopter {
             main,
             tail,
             airframe: Airframe::new(a),
             mass: p.mass,
+            airframe_mass,
             inertia,
-            inertia_inv: inertia.try_inverse().ok_or(ModelError::Aircraft("inertia tensor is singular".into()))?,
             rigging: a.rigging.clone(),
-            fin_blockage: tr.fin_blockage,
+            tail_pitch_bias: tr.pitch_bias_deg.to_radians(),
+            fin_blockage: FinBlockage {
+                hover: fb.hover,
+                forward: fb.forward_flight,
+                blend_speed: fb.blend_speed_kt * KNOT,
+            },
             shear: WindShear {
                 w20: p.wind_shear_w20,
                 z0: p.wind_shear_z0,
@@ -268,13 +355,13 @@ impl Helicopter {
     /// stop at its onset and treat it as a discontinuity).
     pub fn eval_shear(&self, t: f64, x: &StateVec, sticks: &Sticks, wind_ext: &Vector3<f64>, shear: bool) -> Eval {
         let _ = t; // the time enters through the shear switch (and the inputs, held per step)
-        let RotorPart { main, tail, angles, air, v_air, g_b, c_bn } = self.rotor_part(x, sticks, wind_ext, shear);
+        let RotorPart { mut main, mut tail, angles, air, v_air, g_b, c_bn } =
+            self.rotor_part(x, sticks, wind_ext, shear);
         let vb = Vector3::new(x[0], x[1], x[2]);
         let rates = Vector3::new(x[3], x[4], x[5]);
         let (phi, theta) = (x[6], x[7]);
-        let (fm, mm) = self.main.body_loads(&main);
-        let (ft, mt) = self.tail.body_loads(&tail);
-        let (ft, mt) = (ft * self.fin_blockage, mt * self.fin_blockage);
+        // the fin blocks part of the tail rotor's thrust (its aerodynamic force)
+        tail.aero_force *= self.fin_blockage.factor(&v_air);
 
         let wash = RotorWash {
             v_induced: x[ix::LAM] * self.main.tip_speed(),
@@ -283,20 +370,52 @@ impl Helicopter {
             shaft_up: self.main.frame.row(2).transpose(),
         };
         let airspeed = v_air.norm();
-        let veq_kt = airspeed * (air.density / 1.225).sqrt() / 0.514444;
+        let veq_kt = airspeed * (air.density / 1.225).sqrt() / KNOT;
         let af = self.airframe.loads(&v_air, &rates, air.density, &wash, sticks.collective, veq_kt);
 
-        let force = fm + ft + af.force;
-        let moment = mm + mt + af.moment;
+        // the coupled accelerations (docs/model.md §7): airframe rows, then each rotor's
+        // generalized mass and known loads mapped through its hub
+        let mut m = SMatrix::<f64, N_COUPLED, N_COUPLED>::zeros();
+        let mut g = SVector::<f64, N_COUPLED>::zeros();
+        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&(Matrix3::identity() * self.airframe_mass));
+        m.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.inertia);
+        g.fixed_rows_mut::<3>(0).copy_from(&(af.force + (g_b - rates.cross(&vb)) * self.airframe_mass));
+        g.fixed_rows_mut::<3>(3).copy_from(&(af.moment - rates.cross(&(self.inertia * rates))));
+        let flap = |i: usize| &x[i..i + 3];
+        for (rotor, loads, off, q) in [(&self.main, &main, 6, ix::FLAP), (&self.tail, &tail, 9, ix::FLAP_T)] {
+            let mr = rotor.mass_matrix(flap(q));
+            let known = rotor.known_loads(loads);
+            let tm = &rotor.hub_map;
+            let m_yy = mr.fixed_view::<6, 6>(0, 0);
+            let m_yq = mr.fixed_view::<6, 3>(0, 6);
+            let tt_myq = tm.transpose() * m_yq;
+            let mut body = m.fixed_view_mut::<6, 6>(0, 0);
+            body += tm.transpose() * m_yy * tm;
+            m.fixed_view_mut::<6, 3>(0, off).copy_from(&tt_myq);
+            m.fixed_view_mut::<3, 6>(off, 0).copy_from(&tt_myq.transpose());
+            m.fixed_view_mut::<3, 3>(off, off).copy_from(&mr.fixed_view::<3, 3>(6, 6));
+            let mut gb = g.fixed_rows_mut::<6>(0);
+            gb += tm.transpose() * known.fixed_rows::<6>(0);
+            g.fixed_rows_mut::<3>(off).copy_from(&known.fixed_rows::<3>(6));
+        }
+        // the generalized mass is symmetric positive definite for any physical data; a
+        // non-finite state makes every derivative NaN (the integrators refuse it)
+        let acc = match m.cholesky() {
+            Some(c) => c.solve(&g),
+            None => SVector::<f64, N_COUPLED>::repeat(f64::NAN),
+        };
+        let body_acc = acc.fixed_rows::<6>(0).into_owned();
+        for (rotor, loads, off, q) in [(&self.main, &mut main, 6, ix::FLAP), (&self.tail, &mut tail, 9, ix::FLAP_T)] {
+            let y = rotor.hub_map * body_acc;
+            let qdd = [acc[off], acc[off + 1], acc[off + 2]];
+            let hub_acc = Vector3::new(y[0], y[1], y[2]);
+            let wdot = Vector3::new(y[3], y[4], y[5]);
+            rotor.complete(loads, flap(q), flap(q + N_BLADE), &hub_acc, &wdot, &qdd);
+        }
+        let (fm, mm) = self.main.body_loads(&main);
+
         let mut dx = [0.0; N_STATES];
-        let acc = force / self.mass + g_b - rates.cross(&vb);
-        let wdot = self.inertia_inv * (moment - rates.cross(&(self.inertia * rates)));
-        dx[0] = acc.x;
-        dx[1] = acc.y;
-        dx[2] = acc.z;
-        dx[3] = wdot.x;
-        dx[4] = wdot.y;
-        dx[5] = wdot.z;
+        dx[..6].copy_from_slice(body_acc.as_slice());
         let (sf, cf) = phi.sin_cos();
         let (tt, ct) = (theta.tan(), theta.cos());
         dx[6] = rates.x + (rates.y * sf + rates.z * cf) * tt;
@@ -338,11 +457,12 @@ impl Helicopter {
         let wind_b = c_bn.transpose() * (self.shear.wind_ned(shear, altitude) + wind_ext);
         let v_air = vb - wind_b;
         let g_b = Vector3::new(-theta.sin(), phi.sin() * theta.cos(), phi.cos() * theta.cos()) * G0;
-        let angles = blade_angles(&self.rigging, sticks);
+        let mut angles = blade_angles(&self.rigging, sticks);
+        angles.theta0_tail += self.tail_pitch_bias;
         let kin = |rotor: &Rotor| RotorKinematics {
             v_hub: rotor.to_rotor(&(v_air + rates.cross(&rotor.hub))),
             omega_body: rotor.to_rotor_pseudo(&rates),
-            gravity: rotor.to_rotor(&g_b),
+            acc_hub: rotor.to_rotor(&(rates.cross(&(vb + rates.cross(&rotor.hub))) - g_b)),
             density: air.density,
             speed_of_sound: air.speed_of_sound,
         };
@@ -381,9 +501,10 @@ impl Helicopter {
         RotorPart { main, tail, angles: r.angles, air: r.air, v_air: r.v_air, g_b: r.g_b, c_bn: r.c_bn }
     }
 
-    /// The generalized flap forces of both rotors at a state, as [`Helicopter::blade_loads`] of
-    /// [`Helicopter::eval_shear`] gives them, without the airframe and the rigid-body equations
-    /// (the Newmark system's load evaluations, docs/model.md §11).
+    /// The generalized flap loads of both rotors at a state, as [`Helicopter::blade_loads`] of
+    /// [`Helicopter::eval_shear`] gives them (the Newmark system's load evaluations,
+    /// docs/model.md §11). The flap accelerations are coupled to the body's, so this is one full
+    /// evaluation of the model.
     pub fn blade_loads_at(
         &self,
         x: &StateVec,
@@ -391,15 +512,12 @@ impl Helicopter {
         wind_ext: &Vector3<f64>,
         shear: bool,
     ) -> [f64; N_BLADE] {
-        let r = self.rotor_part(x, sticks, wind_ext, shear);
-        let mut q = [0.0; N_BLADE];
-        q[..3].copy_from_slice(&r.main.q_modal);
-        q[3..].copy_from_slice(&r.tail.q_modal);
-        q
+        Self::blade_loads(&self.eval_shear(0.0, x, sticks, wind_ext, shear))
     }
 
-    /// Generalized flap forces of both rotors (Q of main then tail), the load of the Newmark
-    /// system `M z̈ + C ż + K z = Q(z, ż)` (docs/model.md §3, §11).
+    /// Generalized flap loads of both rotors (Q of main then tail), the load of the Newmark
+    /// system `M z̈ + C ż + K z = Q(z, ż, y)` (docs/model.md §3, §11): `Q = M q̈ + C q̇ + K q` with
+    /// the coupled flap accelerations q̈, so that Newmark follows the coupled system.
     pub fn blade_loads(e: &Eval) -> [f64; N_BLADE] {
         let mut q = [0.0; N_BLADE];
         q[..3].copy_from_slice(&e.main.q_modal);

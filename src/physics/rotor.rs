@@ -1,7 +1,7 @@
 //! Rotor loads by piecewise summation over `Nr` span segments × `Nw` azimuth stations, and the
-//! multi-blade flap equations of the blade's first flap mode (docs/model.md §3, §4). The same code
-//! serves the main rotor (elastic or rigid mode, SC1095 tables) and the tail rotor (rigid, δ3,
-//! linear airfoil).
+//! multi-blade flap equations of the blade's first flap mode with the inertial coupling to the
+//! hub's motion (docs/model.md §3, §4). The same code serves the main rotor (elastic or rigid
+//! mode, SC1095 tables) and the tail rotor (rigid, δ3, linear airfoil).
 //!
 //! ## Rotor frame
 //! Every rotor works in its own right-handed frame R: `z_R` along the thrust axis (up the shaft),
@@ -16,27 +16,41 @@
 //! `n = cos β k − sin β e_r`: `U_T = V_el·e_t`, `U_P = V_el·n`, inflow angle `atan2(U_P, U_T)`,
 //! `α = θ − atan2(U_P, U_T)` (any sign of U_T: reverse flow uses the full-circle table), Mach
 //! `|U|/a`. Lift ⟂ and drag ∥ to the relative wind: `F_t = −(D U_T + L U_P)/U`, `F_n = (L U_T − D U_P)/U`.
+//! `Nr` lifting segments span the root cut-out to `B·R`; one more segment from `B·R` to the tip
+//! carries the profile drag only (tip loss removes lift, not drag).
 //!
-//! ## Flap mode and multi-blade coordinates (docs/model.md §3)
-//! `M*(q̈ + 2ζω q̇ + ω² q) = Q`, `Q = Σ φ(r_n) F_z,n Δr + Q_in`, with the inertial loads of the
-//! hub's motion `Q_in = −S1·2Ω(ω_x cos ψ + ω_y sin ψ) + S0 g_z` (`S0 = ∫mφ`, `S1 = ∫mφr`; the
-//! terms in ω̇ and the hub's linear acceleration are left out, see docs/model.md).
+//! ## Blade kinematics and inertia (docs/model.md §3)
+//! A blade point at `ρ = r e_r + w k` (hub frame, no foreshortening) moves with
+//! `ρ' = rΩ e_t + ẇ k`, `ρ'' = −rΩ² e_r + ẅ k` relative to the body, so its acceleration is
+//! `a = A_h + ω̇ × ρ + ω × (ω × ρ) + 2ω × ρ' + ρ''` with `A_h` the hub's. With `Ã = A_h − g`
+//! (gravity folded in) and the blade integrals `m_b = ∫m`, `I_rr = ∫m r²`, `M* = ∫mφ²`,
+//! `S0 = ∫mφ`, `S1 = ∫mφr`, the flap equation of the blade at azimuth ψ is the virtual work of
+//! `f − m(a − g)` along `φ k`:
+//! `M*(q̈ + 2ζω q̇ + ω² q) = Σ φ f_z Δr − S0 k·Ã − S1 k·(ω̇ × e_r) − 2ΩS1 ω_r − S1 ω_z ω_r + M*(ω_x² + ω_y²) q`
+//! (`ω_r = ω·e_r`), and the blade passes to the hub `∫(f − m(a − g))` and `∫ρ × (f − m(a − g))`.
+//! Summed over the `Nw` stations in closed form (exact for Nw ≥ 3: every inertial term is a
+//! trigonometric polynomial of degree ≤ 2 in ψ), the rotor's inertial loads are, with
+//! `P = Nb S0 q0 k` (first moment of the flap), `P' = Nb S0 q̇0 k` and the rotor's inertia
+//! tensor about the hub `J = Nb[(I_rr + M*⟨q²⟩)𝟙 − I_rr⟨e_r e_rᵀ⟩ − S1⟨q e_r⟩kᵀ − S1 k⟨q e_r⟩ᵀ − M*⟨q²⟩kkᵀ]`:
+//! `F_in = −Nb m_b Ã − ω̇ × P − ω × (ω × P) − 2ω × P' − Nb S0 q̈0 k`,
+//! `M_in = −P × Ã − J ω̇ − ω × (J ω) − 2Nb⟨∫m ρ × (ω × ρ')⟩ + Nb S1 ⟨e_t (q̈ + Ω² q)⟩`.
+//! The terms in the unknown accelerations (`Ã`'s `V̇ + ω̇ × r_h`, `ω̇`, `q̈`) form the rotor's
+//! symmetric 9×9 generalized mass ([`Rotor::mass_matrix`]); [`crate::physics::helicopter`]
+//! solves them with the airframe's as one system. When the blades' mass is part of the
+//! airframe's data (point masses at the hub, `mass_in_airframe`), `−Nb m_b Ã` is the airframe's.
+//!
+//! ## Multi-blade coordinates (docs/model.md §3)
 //! With `q(ψ) = q0 + q1c cos ψ + q1s sin ψ` and `Q0 = ⟨Q⟩, Q1c = 2⟨Q cos ψ⟩, Q1s = 2⟨Q sin ψ⟩`:
 //! `q̈0 = Q0/M* − 2ζω q̇0 − ω² q0`,
 //! `q̈1c = Q1c/M* − 2Ω q̇1s − (ω² − Ω²) q1c − 2ζω (q̇1c + Ω q1s)`,
-//! `q̈1s = Q1s/M* + 2Ω q̇1c − (ω² − Ω²) q1s − 2ζω (q̇1s − Ω q1c)`.
-//!
-//! ## Hub loads
-//! The loads the blades pass to the hub are the aerodynamic and d'Alembert forces about the hub
-//! centre: `F = (Nb/Nw) Σ_j [Σ_n f Δr − S0 q̈_j k]` and
-//! `M = (Nb/Nw) Σ_j [Σ_n (r e_r + w k) × f Δr + e_t (S1 q̈_j + Ω² S1 q_j + I_rr g_j)]`: the root
-//! shear at the offset plus, for the elastic blade, the root bending moment; for the articulated
-//! blade this reduces to `e × shear`, the centre-spring hub stiffness.
+//! `q̈1s = Q1s/M* + 2Ω q̇1c − (ω² − Ω²) q1s − 2ζω (q̇1s − Ω q1c)`,
+//! where Q holds the aerodynamic and the known inertial forcing; the unknown accelerations add
+//! `−S0 â_z/M*` to q̈0, `+S1 ω̇_y/M*` to q̈1c and `−S1 ω̇_x/M*` to q̈1s.
 
 use crate::physics::airfoil::Airfoil;
 use crate::physics::blade::FlapMode;
 use crate::physics::inflow::{pitt_peters_rates, InflowForcing};
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use std::f64::consts::PI;
 
 /// Everything fixed about one rotor once the parameters are known.
@@ -59,8 +73,18 @@ pub struct Rotor {
     pub damping_ratio: f64,
     /// ∫ m r² dr over the blade, kg m² (the rotor's rigid inertia per blade).
     pub i_rr: f64,
+    /// ∫ m dr over the blade, kg.
+    pub blade_mass: f64,
+    /// The blades' mass is part of the airframe's (point masses at the hub): the rotor then
+    /// passes no `−Nb m_b Ã` to the hub (docs/model.md §7).
+    pub mass_in_airframe: bool,
+    /// `(V̇, ω̇)` of the body (body axes, about its origin) to the hub's `(â, ω̇)` in the rotor
+    /// frame: `â = A(V̇ + ω̇ × r_h)`, `ω̇_R = det·A ω̇` (rows 0-2, 3-5).
+    pub hub_map: SMatrix<f64, 6, 6>,
     pub airfoil: Airfoil,
     nr: usize,
+    /// Span elements per station: the `nr` lifting segments and the drag-only tip segment.
+    span: usize,
     nw: usize,
     /// The Nr × Nw blade elements, station by station, in chunks of [`LANES`] (the last one
     /// padded with weightless copies).
@@ -80,8 +104,9 @@ type V = wide::f64x4;
 /// [`LANES`] blade elements (span segment × azimuth station): midpoint radius, mode shape and
 /// slope there, the twist averaged over the segment (a kinked twist table sampled at midpoints
 /// would alias its kinks: loads would not converge as Nr grows), the station's azimuth
-/// (cos ψ, sin ψ) and swashplate phase (cos, sin of ψ + phase), and a weight (1, or 0 for the
-/// padding of the last chunk).
+/// (cos ψ, sin ψ) and swashplate phase (cos, sin of ψ + phase), a weight (the segment's width
+/// over `dr`; 0 for the padding of the last chunk) and a lift factor (1, or 0 on the drag-only
+/// tip segment beyond `B·R`).
 #[derive(Debug, Clone, Copy, Default)]
 struct ElementChunk {
     r: V,
@@ -94,6 +119,7 @@ struct ElementChunk {
     cp: V,
     sp: V,
     weight: V,
+    lift: V,
 }
 
 /// One element's fixed data while the chunks are built.
@@ -109,6 +135,7 @@ struct ElementData {
     cp: f64,
     sp: f64,
     weight: f64,
+    lift: f64,
 }
 
 /// The sums of the blade-element loop (aerodynamic parts only): force and moment about the
@@ -130,8 +157,10 @@ pub struct RotorKinematics {
     pub v_hub: Vector3<f64>,
     /// Body angular velocity, rotor frame (pseudo-vector mapped with det·A), rad/s.
     pub omega_body: Vector3<f64>,
-    /// Gravity acceleration, rotor frame, m/s².
-    pub gravity: Vector3<f64>,
+    /// The hub's acceleration as far as the state gives it, minus gravity, rotor frame, m/s²:
+    /// `Ã_known = A(ω × (V + ω × r_h) − g)` (V the body's inertial velocity; at rest, −g). The
+    /// part in the body's accelerations, `A(V̇ + ω̇ × r_h)`, is an unknown of the coupled system.
+    pub acc_hub: Vector3<f64>,
     pub density: f64,
     pub speed_of_sound: f64,
 }
@@ -145,18 +174,34 @@ pub struct PitchInput {
 }
 
 /// Results of one rotor evaluation. Forces and moments in the rotor frame about the hub.
+///
+/// [`Rotor::loads`] gives them with no hub acceleration beyond what the state gives
+/// (`kin.acc_hub`), the flap accelerations then following from the blade equations alone;
+/// [`crate::physics::helicopter::Helicopter::eval`] completes them with the coupled solution
+/// ([`Rotor::complete`]).
 #[derive(Debug, Clone, Copy, Default)]
 pub struct RotorLoads {
+    /// Total hub force and moment the blades pass to the hub: aerodynamic and inertial.
     pub force: Vector3<f64>,
     pub moment: Vector3<f64>,
+    /// Their aerodynamic parts.
+    pub aero_force: Vector3<f64>,
+    pub aero_moment: Vector3<f64>,
+    /// The inertial parts that do not depend on the unknown accelerations.
+    pub inertial_force: Vector3<f64>,
+    pub inertial_moment: Vector3<f64>,
     /// Aerodynamic thrust along z_R, N.
     pub thrust: f64,
     /// Drive torque (positive in the direction of rotation), N m.
     pub torque: f64,
-    /// Generalized forces (Q0, Q1c, Q1s), N m.
+    /// The generalized load of the multi-blade system `M q̈ + C q̇ + K q = Q`
+    /// ([`Rotor::mbc_matrices`]) that gives the flap accelerations `q_acc`, N m.
     pub q_modal: [f64; 3],
     /// Flap accelerations (q̈0, q̈1c, q̈1s), 1/s².
     pub q_acc: [f64; 3],
+    /// The flap accelerations with the unknown accelerations zero (the right-hand side of the
+    /// coupled flap rows), 1/s².
+    pub q_acc_known: [f64; 3],
     /// Inflow rates (λ̇0, λ̇1s, λ̇1c), 1/s.
     pub lambda_rate: [f64; 3],
     pub forcing: InflowForcing,
@@ -184,7 +229,12 @@ pub struct RotorSpec<'a> {
     pub uniform_inflow: bool,
     pub mode: FlapMode,
     pub damping_ratio: f64,
+    /// ∫ m r² dr of one blade, kg m².
     pub i_rr: f64,
+    /// ∫ m dr of one blade, kg.
+    pub blade_mass: f64,
+    /// The blades' mass is in the airframe's data (see [`Rotor::mass_in_airframe`]).
+    pub mass_in_airframe: bool,
     pub airfoil: Airfoil,
     pub nr: usize,
     pub nw: usize,
@@ -192,7 +242,8 @@ pub struct RotorSpec<'a> {
 
 impl Rotor {
     /// Lay out the span segments (midpoints of `nr` equal segments between the root cut-out and
-    /// `B·R`) and the `nw` azimuth stations (docs/model.md §4).
+    /// `B·R`, and one drag-only segment from `B·R` to the tip when `B < 1`) and the `nw`
+    /// azimuth stations (docs/model.md §4).
     pub fn new(s: RotorSpec) -> Rotor {
         let z = s.z_axis.normalize();
         let x = (s.x_axis - z * z.dot(&s.x_axis)).normalize();
@@ -201,16 +252,22 @@ impl Rotor {
         let r0 = s.root_cutout;
         let r1 = s.tip_loss * s.radius;
         let dr = (r1 - r0) / s.nr as f64;
-        let span: Vec<(f64, f64, f64, f64)> = (0..s.nr)
-            .map(|n| {
-                let r = r0 + (n as f64 + 0.5) * dr;
-                (r, s.mode.phi(r), s.mode.dphi(r), (s.twist)((r - 0.5 * dr) / s.radius, (r + 0.5 * dr) / s.radius))
+        // (midpoint, width / dr, lift factor) of each span segment
+        let mut segments: Vec<(f64, f64, f64)> = (0..s.nr).map(|n| (r0 + (n as f64 + 0.5) * dr, 1.0, 1.0)).collect();
+        if r1 < s.radius {
+            segments.push((0.5 * (r1 + s.radius), (s.radius - r1) / dr, 0.0));
+        }
+        let span: Vec<(f64, f64, f64, f64, f64, f64)> = segments
+            .iter()
+            .map(|&(r, width, lift)| {
+                let h = 0.5 * width * dr;
+                (r, s.mode.phi(r), s.mode.dphi(r), (s.twist)((r - h) / s.radius, (r + h) / s.radius), width, lift)
             })
             .collect();
-        let mut elements = Vec::with_capacity(s.nr * s.nw);
+        let mut elements = Vec::with_capacity(span.len() * s.nw);
         for j in 0..s.nw {
             let psi = 2.0 * PI * j as f64 / s.nw as f64;
-            for &(r, phi, dphi, twist) in &span {
+            for &(r, phi, dphi, twist, width, lift) in &span {
                 let (sn, cs) = psi.sin_cos();
                 let (sp, cp) = (psi + s.swash_phase).sin_cos();
                 elements.push(ElementData {
@@ -223,7 +280,8 @@ impl Rotor {
                     s: sn,
                     cp,
                     sp,
-                    weight: 1.0,
+                    weight: width,
+                    lift,
                 });
             }
         }
@@ -247,11 +305,17 @@ impl Rotor {
                     cp: lane(|d| d.cp),
                     sp: lane(|d| d.sp),
                     weight: lane(|d| d.weight),
+                    lift: lane(|d| d.lift),
                 }
             })
             .collect();
         let dphi_tip = s.mode.dphi(s.radius);
         let dphi_root = if s.mode.is_rigid() { 1.0 } else { s.mode.dphi(s.mode.root + 1e-6) };
+        let skew = |r: &Vector3<f64>| Matrix3::new(0.0, -r.z, r.y, r.z, 0.0, -r.x, -r.y, r.x, 0.0);
+        let mut hub_map = SMatrix::<f64, 6, 6>::zeros();
+        hub_map.fixed_view_mut::<3, 3>(0, 0).copy_from(&frame);
+        hub_map.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-frame * skew(&s.hub)));
+        hub_map.fixed_view_mut::<3, 3>(3, 3).copy_from(&(frame * s.det));
         Rotor {
             blades: s.blades,
             radius: s.radius,
@@ -265,8 +329,12 @@ impl Rotor {
             uniform_inflow: s.uniform_inflow,
             damping_ratio: s.damping_ratio,
             i_rr: s.i_rr,
+            blade_mass: s.blade_mass,
+            mass_in_airframe: s.mass_in_airframe,
+            hub_map,
             airfoil: s.airfoil,
             nr: s.nr,
+            span: span.len(),
             nw: s.nw,
             chunks,
             dr,
@@ -281,6 +349,11 @@ impl Rotor {
     }
     pub fn nw(&self) -> usize {
         self.nw
+    }
+    /// Span elements per azimuth station: the `nr` lifting segments and, if `B < 1`, the
+    /// drag-only tip segment.
+    pub fn span_elements(&self) -> usize {
+        self.span
     }
     /// Disc area, m².
     pub fn area(&self) -> f64 {
@@ -304,7 +377,8 @@ impl Rotor {
     }
 
     /// Loads of the rotor at one instant: blade-element summation, modal forces, flap
-    /// accelerations, hub loads and inflow rates (docs/model.md §3-5).
+    /// accelerations, hub loads and inflow rates (docs/model.md §3-5), for the hub's known
+    /// motion (see [`RotorLoads`]).
     /// `q`, `qd`: multi-blade flap coordinates and rates (q0, q1c, q1s); `lam`: (λ0, λ1s, λ1c).
     pub fn loads(&self, kin: &RotorKinematics, pitch: &PitchInput, q: &[f64], qd: &[f64], lam: &[f64]) -> RotorLoads {
         // the airfoil's `match` hoisted out of the element loop: one monomorphic loop per model
@@ -390,7 +464,7 @@ impl Rotor {
             let qdyn = half_rho_c_dr * u2 * weight;
             let alpha = theta - fast_atan2(up, ut);
             let (cl, cd) = coeff(alpha, u * inv_a);
-            let (l, d) = (qdyn * cl, qdyn * cd);
+            let (l, d) = (qdyn * cl * ch.lift, qdyn * cd);
             let ft = -(d * ut + l * up) * inv_u;
             let fn_ = (l * ut - d * up) * inv_u;
             // f = F_t e_t + F_n n,  n = cb k − sb e_r
@@ -426,23 +500,29 @@ impl Rotor {
         }
     }
 
+    /// The inertial loads and the flap accelerations for the hub's known motion, the inflow
+    /// rates (docs/model.md §3-5; the equations in the module doc, station sums in closed form).
     fn finish_loads(&self, kin: &RotorKinematics, q: &[f64], qd: &[f64], lam: &[f64], sums: BladeSums) -> RotorLoads {
         let BladeSums { f_tot, m_tot, qm: [qm0, qm1c, qm1s], cs, cc } = sums;
         let om = self.omega;
         let omr = om * self.radius;
         let v = kin.v_hub;
         let w = kin.omega_body;
+        let at = kin.acc_hub;
         let nw = self.nw as f64;
-        let s0 = self.mode.s0;
-        let s1 = self.mode.s1;
-        // the stations' inertial generalized forces −S1·2Ω(ω_x cos ψ + ω_y sin ψ) + S0 g_z in
-        // closed form (Σ cos = Σ sin = Σ cos sin = 0, Σ cos² = Σ sin² = Nw/2 for Nw ≥ 3)
-        let qm0 = qm0 + nw * s0 * kin.gravity.z;
-        let qm1c = qm1c - s1 * 2.0 * om * w.x * nw / 2.0;
-        let qm1s = qm1s - s1 * 2.0 * om * w.y * nw / 2.0;
-        let qmod = [qm0 / nw, 2.0 * qm1c / nw, 2.0 * qm1s / nw];
-        // multi-blade flap accelerations
-        let ms = self.mode.m_star;
+        let nb = self.blades as f64;
+        let scale = nb / nw;
+        let (ms, s0, s1, irr) = (self.mode.m_star, self.mode.s0, self.mode.s1, self.i_rr);
+        // station harmonics of the rotating-frame rate q̇_j = q̇0 + d1 cos ψ + d2 sin ψ
+        let (d1, d2) = (qd[1] + om * q[2], qd[2] - om * q[1]);
+        let wxy2 = w.x * w.x + w.y * w.y;
+        // generalized forces: aerodynamic (station sums) plus the known inertial forcing
+        // −S0 Ã_z − S1 ω_z ω_r − 2Ω S1 ω_r + M*(ω_x² + ω_y²) q, projected on 1, cos ψ, sin ψ
+        let qmod = [
+            qm0 / nw - s0 * at.z + ms * wxy2 * q[0],
+            2.0 * qm1c / nw - s1 * (w.z + 2.0 * om) * w.x + ms * wxy2 * q[1],
+            2.0 * qm1s / nw - s1 * (w.z + 2.0 * om) * w.y + ms * wxy2 * q[2],
+        ];
         let (wf, z) = (self.mode.omega, self.damping_ratio);
         let c2 = 2.0 * z * wf;
         let k1 = wf * wf - om * om;
@@ -451,22 +531,27 @@ impl Rotor {
             qmod[1] / ms - 2.0 * om * qd[2] - k1 * q[1] - c2 * (qd[1] + om * q[2]),
             qmod[2] / ms + 2.0 * om * qd[1] - k1 * q[2] - c2 * (qd[2] - om * q[1]),
         ];
-        // inertial hub loads, summed over the stations in closed form:
-        // rotating-frame q̈_j = a0 + a1 c + a2 s
-        let a0 = q_acc[0];
-        let a1 = q_acc[1] + 2.0 * om * qd[2] - om * om * q[1];
-        let a2 = q_acc[2] - 2.0 * om * qd[1] - om * om * q[2];
-        // Σ_j e_t (S1 q̈_j + Ω² S1 q_j + I_rr g_j), e_t = (−s, c, 0); Σ c² = Σ s² = Nw/2, Σ c = Σ s = Σ cs = 0 (Nw ≥ 3)
-        let b1 = s1 * (a1 + om * om * q[1]) + self.i_rr * 2.0 * om * w.x; // coefficient of c
-        let b2 = s1 * (a2 + om * om * q[2]) + self.i_rr * 2.0 * om * w.y; // coefficient of s
-        let half = nw / 2.0;
-        let m_in = Vector3::new(-b2 * half, b1 * half, 0.0);
-        let f_in = Vector3::new(0.0, 0.0, -s0 * a0 * nw);
-        let scale = self.blades as f64 / nw;
-        let force = (f_tot + f_in) * scale;
-        let moment = (m_tot + m_in) * scale;
-        let thrust = f_tot.z * scale;
-        let torque = -m_tot.z * scale;
+        // known inertial hub loads (module doc): P = Nb S0 q0 k, P' = Nb S0 q̇0 k
+        let k = Vector3::z();
+        let p = k * (nb * s0 * q[0]);
+        let pd = k * (nb * s0 * qd[0]);
+        let jm = self.inertia(q);
+        let mt = if self.mass_in_airframe { 0.0 } else { nb * self.blade_mass };
+        let inertial_force = -at * mt - w.cross(&w.cross(&p)) - w.cross(&pd) * 2.0;
+        // Nb⟨∫m ρ × (ω × ρ')⟩ = ω Nb M*⟨q q̇⟩ − Ω Nb (I_rr⟨e_t ω_r⟩ + S1 ω_z⟨e_t q⟩) − k Nb (S1⟨q̇ ω_r⟩ + M* ω_z⟨q q̇⟩)
+        let qqd = q[0] * qd[0] + 0.5 * (q[1] * d1 + q[2] * d2);
+        let et_wr = Vector3::new(-w.y, w.x, 0.0) * 0.5;
+        let et_q = Vector3::new(-q[2], q[1], 0.0) * 0.5;
+        let coriolis = w * (nb * ms * qqd)
+            - (et_wr * irr + et_q * (s1 * w.z)) * (nb * om)
+            - k * (nb * (s1 * 0.5 * (d1 * w.x + d2 * w.y) + ms * w.z * qqd));
+        // Nb S1⟨e_t (q̈ + Ω² q)⟩ with the known q̈ harmonics: Nb S1 Ω (q̇1c, q̇1s, 0)
+        let flap = Vector3::new(qd[1], qd[2], 0.0) * (nb * s1 * om);
+        let inertial_moment = -p.cross(&at) - w.cross(&(jm * w)) - coriolis * 2.0 + flap;
+        let aero_force = f_tot * scale;
+        let aero_moment = m_tot * scale;
+        let thrust = aero_force.z;
+        let torque = -aero_moment.z;
         // inflow
         let rho_a = kin.density * self.area() * omr * omr;
         let mu = (v.x * v.x + v.y * v.y).sqrt() / omr;
@@ -480,7 +565,117 @@ impl Rotor {
         };
         let lambda_rate = pitt_peters_rates([lam[0], lam[1], lam[2]], &forcing, om, self.uniform_inflow);
         let skew = mu.atan2(lam[0] + forcing.mu_z);
-        RotorLoads { force, moment, thrust, torque, q_modal: qmod, q_acc, lambda_rate, forcing, skew }
+        let mut l = RotorLoads {
+            force: Vector3::zeros(),
+            moment: Vector3::zeros(),
+            aero_force,
+            aero_moment,
+            inertial_force,
+            inertial_moment,
+            thrust,
+            torque,
+            q_modal: [0.0; 3],
+            q_acc,
+            q_acc_known: q_acc,
+            lambda_rate,
+            forcing,
+            skew,
+        };
+        self.complete(&mut l, q, qd, &Vector3::zeros(), &Vector3::zeros(), &q_acc);
+        l
+    }
+
+    /// The rotor's inertia tensor about the hub, rotor frame (module doc):
+    /// `J = Nb[(I_rr/2 + M*⟨q²⟩) (x xᵀ + y yᵀ) + I_rr k kᵀ − (S1/2)(q1c (x kᵀ + k xᵀ) + q1s (y kᵀ + k yᵀ))]`.
+    pub fn inertia(&self, q: &[f64]) -> Matrix3<f64> {
+        let nb = self.blades as f64;
+        let (ms, s1, irr) = (self.mode.m_star, self.mode.s1, self.i_rr);
+        let q2 = q[0] * q[0] + 0.5 * (q[1] * q[1] + q[2] * q[2]);
+        let d = 0.5 * irr + ms * q2;
+        let (xz, yz) = (-0.5 * s1 * q[1], -0.5 * s1 * q[2]);
+        Matrix3::new(d, 0.0, xz, 0.0, d, yz, xz, yz, irr) * nb
+    }
+
+    /// The rotor's symmetric generalized mass in its unknown accelerations `y = (â, ω̇_R, q̈)`
+    /// (the hub's acceleration beyond the known part, the body's angular acceleration, both
+    /// rotor frame, and the flap accelerations), so that the rotor's d'Alembert loads are
+    /// `−(F, M) = M_yy y + …` and its flap rows, weighted Nb, Nb/2, Nb/2, are
+    /// `Nb(M* q̈0 + S0 â_z)`, `(Nb/2)(M* q̈1c − S1 ω̇_y)`, `(Nb/2)(M* q̈1s + S1 ω̇_x)`
+    /// (module doc, docs/model.md §3).
+    pub fn mass_matrix(&self, q: &[f64]) -> SMatrix<f64, 9, 9> {
+        let nb = self.blades as f64;
+        let (ms, s0, s1) = (self.mode.m_star, self.mode.s0, self.mode.s1);
+        let mt = if self.mass_in_airframe { 0.0 } else { nb * self.blade_mass };
+        let pz = nb * s0 * q[0];
+        // [P]× with P = pz k
+        let px = Matrix3::new(0.0, -pz, 0.0, pz, 0.0, 0.0, 0.0, 0.0, 0.0);
+        let mut m = SMatrix::<f64, 9, 9>::zeros();
+        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&(Matrix3::identity() * mt));
+        m.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-px));
+        m.fixed_view_mut::<3, 3>(3, 0).copy_from(&px);
+        m.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.inertia(q));
+        let (c0, c1) = (nb * s0, 0.5 * nb * s1);
+        // force z ↔ q̈0; moment y ↔ q̈1c (−); moment x ↔ q̈1s (+)
+        m[(2, 6)] = c0;
+        m[(6, 2)] = c0;
+        m[(4, 7)] = -c1;
+        m[(7, 4)] = -c1;
+        m[(3, 8)] = c1;
+        m[(8, 3)] = c1;
+        m[(6, 6)] = nb * ms;
+        m[(7, 7)] = 0.5 * nb * ms;
+        m[(8, 8)] = 0.5 * nb * ms;
+        m
+    }
+
+    /// The right-hand side that goes with [`Rotor::mass_matrix`]: the hub loads that do not
+    /// depend on the unknown accelerations (aerodynamic and the known inertial ones) and the
+    /// weighted flap rows `Nb M* q̈_known0`, `(Nb/2) M* q̈_known1c`, `(Nb/2) M* q̈_known1s`.
+    pub fn known_loads(&self, l: &RotorLoads) -> SVector<f64, 9> {
+        let nb = self.blades as f64;
+        let ms = self.mode.m_star;
+        let f = l.aero_force + l.inertial_force;
+        let m = l.aero_moment + l.inertial_moment;
+        let a = l.q_acc_known;
+        SVector::<f64, 9>::from_column_slice(&[
+            f.x,
+            f.y,
+            f.z,
+            m.x,
+            m.y,
+            m.z,
+            nb * ms * a[0],
+            0.5 * nb * ms * a[1],
+            0.5 * nb * ms * a[2],
+        ])
+    }
+
+    /// Complete the loads with the unknown accelerations of the coupled solution (rotor frame):
+    /// `a_hub = â = A(V̇ + ω̇ × r_h)`, `wdot = ω̇_R`, `qdd = q̈`. Sets the total hub loads
+    /// `F = F_aero + F_known − Nb m_b â − ω̇ × P − Nb S0 q̈0 k`,
+    /// `M = M_aero + M_known − P × â − J ω̇ + (Nb/2) S1 (−q̈1s, q̈1c, 0)`,
+    /// the flap accelerations and their Newmark load `Q = M q̈ + C q̇ + K q` (module doc).
+    pub fn complete(
+        &self,
+        l: &mut RotorLoads,
+        q: &[f64],
+        qd: &[f64],
+        a_hub: &Vector3<f64>,
+        wdot: &Vector3<f64>,
+        qdd: &[f64; 3],
+    ) {
+        let nb = self.blades as f64;
+        let (s0, s1) = (self.mode.s0, self.mode.s1);
+        let mt = if self.mass_in_airframe { 0.0 } else { nb * self.blade_mass };
+        let p = Vector3::z() * (nb * s0 * q[0]);
+        l.force = l.aero_force + l.inertial_force - a_hub * mt - wdot.cross(&p) - Vector3::z() * (nb * s0 * qdd[0]);
+        l.moment = l.aero_moment + l.inertial_moment - p.cross(a_hub) - self.inertia(q) * wdot
+            + Vector3::new(-qdd[2], qdd[1], 0.0) * (0.5 * nb * s1);
+        l.q_acc = *qdd;
+        let (m, c, k) = self.mbc_matrices();
+        for i in 0..3 {
+            l.q_modal[i] = (0..3).map(|j| m[i * 3 + j] * qdd[j] + c[i * 3 + j] * qd[j] + k[i * 3 + j] * q[j]).sum();
+        }
     }
 
     /// Map a body-axes vector into the rotor frame.
@@ -629,7 +824,9 @@ mod tests {
                 let (ut, up) = (vel.dot(&e_t), vel.dot(&n));
                 let u = (ut * ut + up * up).sqrt();
                 let (cl, cd) = rotor.airfoil.coefficients(theta - up.atan2(ut), u / kin.speed_of_sound);
-                let qdyn = 0.5 * kin.density * rotor.chord * rotor.dr * u * u;
+                // the segment's width (the tip segment's differs) and its lift factor (0 beyond B·R)
+                let qdyn = 0.5 * kin.density * rotor.chord * rotor.dr * u * u * g(ch.weight);
+                let cl = cl * g(ch.lift);
                 let (ft, fn_) = (-(qdyn * cd * ut + qdyn * cl * up) / u, (qdyn * cl * ut - qdyn * cd * up) / u);
                 let f = e_t * ft + n * fn_;
                 let m = rho.cross(&f);
@@ -655,14 +852,15 @@ mod tests {
         let kin = RotorKinematics {
             v_hub: Vector3::new(-80.0, 4.0, 3.0),
             omega_body: Vector3::new(0.1, -0.2, 0.05),
-            gravity: Vector3::new(0.5, 0.2, -9.8),
+            acc_hub: Vector3::new(0.5, 0.2, 9.8),
             density: 1.1,
             speed_of_sound: 335.0,
         };
         let pitch = PitchInput { theta0: 0.2, a1c: 0.03, b1c: -0.08 };
         for rotor in [&heli.main, &heli.tail] {
-            let weights: f64 = rotor.chunks.iter().map(|c| c.weight.reduce_add()).sum();
-            assert_eq!(weights as usize, rotor.nr() * rotor.nw());
+            let elements: usize =
+                rotor.chunks.iter().map(|c| c.weight.to_array().iter().filter(|w| **w > 0.0).count()).sum();
+            assert_eq!(elements, rotor.span_elements() * rotor.nw());
             for q in [[0.02, 0.01, -0.015], [0.9, -0.5, 0.6]] {
                 let (qd, lam) = ([0.3, -0.2, 0.1], [0.05, 0.01, -0.02]);
                 let reference = reference_sums(rotor, &kin, &pitch, &q, &qd, &lam);

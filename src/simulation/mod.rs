@@ -145,7 +145,8 @@ impl Simulation {
             heading: params.initial_heading,
         };
         let (x0, trim_sticks, trim_info) = if params.trim_on_init {
-            let t = trim::trim(&heli, &cond, TrimMethod::Newton).map_err(|e| ModelError::Trim(e.to_string()))?;
+            let t = trim::trim(&heli, &cond, TrimMethod::LevenbergMarquardt)
+                .map_err(|e| ModelError::Trim(e.to_string()))?;
             (t.state, t.sticks, Some(t))
         } else {
             (trim::untrimmed_state(&heli, &cond), Sticks::centred(), None)

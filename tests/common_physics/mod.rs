@@ -43,7 +43,8 @@ pub fn eval(h: &Helicopter, x: &StateVec, s: &Sticks) -> Eval {
 
 /// Level trim with the default (Newton) method; panics with the failure's message.
 pub fn trim_level(h: &Helicopter, v: f64) -> Trim {
-    trim::trim(h, &TrimCondition::level(v, ALT), TrimMethod::Newton).unwrap_or_else(|e| panic!("trim at {v} m/s: {e}"))
+    trim::trim(h, &TrimCondition::level(v, ALT), TrimMethod::LevenbergMarquardt)
+        .unwrap_or_else(|e| panic!("trim at {v} m/s: {e}"))
 }
 
 /// Indices of the "periodic" rotor states (main flap, tail flap, main inflow, tail inflow) and
