@@ -174,7 +174,7 @@ rigging = {
 
 aircraft = {
     "name": "UH-60A Black Hawk",
-    "format": "HeliElastic aircraft data, version 1. SI units; each key names its unit; stations converted from FS/WL/BL (in) relative to the reference CG by MODEL.md section 2 (x forward, y right, z down).",
+    "format": "HeliElastic aircraft data, version 1. SI units; each key names its unit; stations converted from FS/WL/BL (in) relative to the reference CG by docs/model.md section 2 (x forward, y right, z down).",
     "mass": {"source": src_params + " (J-GenHel gross weight 16000 lb; paper: 7257.9 kg)",
              "note": "mass_kg is the gross mass, blades included. The inertia is GenHel's rigid body: the aircraft without the main-rotor blades, about its CG (the body origin, airframe_cg_station_in); the main-rotor blades' mass and inertia enter through the rotor (main_rotor.blade_mass_in_airframe = false). The tail-rotor blades are part of GenHel's rigid body (point masses at the tail-rotor hub; tail_rotor.blade_mass_in_airframe = true).",
              "mass_kg": 7257.9,

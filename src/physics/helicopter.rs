@@ -23,8 +23,8 @@
 //! | 19-21 | tail-rotor multi-blade flap coordinates |
 //! | 22-27 | their rates, same order |
 //!
-//! The first 16 are the "slow" states that the adaptive Runge-Kutta pair (Bogacki-Shampine)
-//! integrates in the staggered scheme;
+//! The first 16 are the "slow" states that the adaptive Runge-Kutta pair of a staggered scheme
+//! integrates (Dormand-Prince for `integrator = 0`, Bogacki-Shampine for `integrator = 2`);
 //! 16-27 are the blade modal system that Newmark integrates (docs/model.md §11).
 
 use crate::physics::aircraft::Aircraft;
@@ -35,6 +35,7 @@ use crate::physics::controls::{blade_angles, BladeAngles, Sticks};
 use crate::physics::fuselage::{Airframe, AirframeLoads, RotorWash};
 use crate::physics::rotor::{PitchInput, Rotor, RotorKinematics, RotorLoads, RotorSpec};
 use crate::physics::tables::Table1;
+use crate::units::KNOT;
 use crate::vocabulary::{ModelError, Parameters};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
@@ -151,9 +152,6 @@ pub struct Eval {
     pub airspeed: f64,
     pub density: f64,
 }
-
-/// One knot, m/s.
-const KNOT: f64 = 0.514444;
 
 /// A rigid blade's mass and inertia about the rotor centre from its data (mass, Sβ and Iβ
 /// about the hinge at `e`): `(m_b, Iβ + 2e Sβ + e² m_b)`.
@@ -445,8 +443,8 @@ impl Helicopter {
         }
     }
 
-    /// What both rotors are called with at a state (docs/model.md §3-5): the air data, the
-    /// kinematics of each hub in its rotor frame, the blade angles from the sticks.
+    /// What both rotors are called with at a state: the air data (ISA and wind, docs/model.md §8),
+    /// the kinematics of each hub in its rotor frame (§2, §4), the blade angles from the sticks (§9).
     pub fn rotor_inputs(&self, x: &StateVec, sticks: &Sticks, wind_ext: &Vector3<f64>, shear: bool) -> RotorInputs {
         let vb = Vector3::new(x[0], x[1], x[2]);
         let rates = Vector3::new(x[3], x[4], x[5]);
