@@ -13,11 +13,13 @@
 //!   helicopters.
 //! * [`physics`]: the aircraft data and the helicopter `Ẋ = f(X, U, t)`.
 //! * [`trim`]: the trim of the physics.
+//! * [`linearize`]: the state-space model, the modes and the derivatives about a trim.
 //! * [`simulation`]: the time stepping of one helicopter (the entry point of the CLI and of the
 //!   FMU).
 //! * [`fmi`]: the FMI 2.0 Co-Simulation layer, the only place with `unsafe` code.
 
 pub mod integrate;
+pub mod linearize;
 pub mod physics;
 pub mod simulation;
 pub mod trim;

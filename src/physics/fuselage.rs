@@ -1,7 +1,8 @@
 //! Fuselage, stabilator and fin aerodynamics with the main rotor's wash (docs/model.md §7).
 //!
 //! GenHel tables (force/q in m², moment/q in m³) about the fuselage reference point; angles of
-//! attack `α = atan2(w, u)` and sideslip `β = atan2(v, √(u² + w²))` of the local air velocity in
+//! attack `α = atan2(w, |u|)` (GenHel's: rearward flight reads the tables as forward flight,
+//! and α is continuous where u changes sign) and sideslip `β = atan2(v, √(u² + w²))` of the local air velocity in
 //! body axes. The main rotor's wash adds a downward velocity `K(χ, a1f)·v_i0` along the shaft at
 //! the fuselage and at the stabilator (GenHel's FKZWFT, FKZH1T), the empennage sees the
 //! fuselage's dynamic-pressure loss, downwash and sidewash tables. The stabilator incidence
@@ -150,7 +151,7 @@ impl Airframe {
         let vf = v_air + rates.cross(&self.ref_point) + wash.shaft_up * (k_f * wash.v_induced);
         let q_f = 0.5 * density * vf.norm_squared();
         if q_f > 1e-9 {
-            let alpha = vf.z.atan2(vf.x) * deg;
+            let alpha = vf.z.atan2(vf.x.abs()) * deg;
             let beta = vf.y.atan2((vf.x * vf.x + vf.z * vf.z).sqrt()) * deg;
             let drag = q_f * (self.drag.eval(alpha) + self.ddrag.eval(beta.abs()));
             let lift = q_f * (self.lift.eval(alpha) + self.dlift.eval(beta));
@@ -168,7 +169,10 @@ impl Airframe {
                 );
         }
         // --- stabilator, in the fuselage's and the rotor's downwash
-        let alpha_fus = v_air.z.atan2(v_air.x) * deg;
+        // GenHel's α of the interference tables, atan2(w, |u|): atan2(w, u) jumps by 180° where u
+        // changes sign at w = 0, the hover itself (the stabilator's dynamic-pressure ratio jumped
+        // from 0.76 to 1.0 between u = ±0.01 m/s)
+        let alpha_fus = v_air.z.atan2(v_air.x.abs()) * deg;
         let k_s = self.wash_stab.eval(wash.a1f_deg, wash.skew_deg);
         let vs = v_air + rates.cross(&self.stab_pos) + wash.shaft_up * (k_s * wash.v_induced);
         let q_s = 0.5 * density * vs.norm_squared() * self.q_stab.eval(alpha_fus);

@@ -1,7 +1,13 @@
-//! The paper's trim: gradient descent on `J(v) = ½ Σ fᵢ(v)²` over the six trim variables `v`
-//! (sticks, pitch, roll), `f` the six body accelerations, with the ten periodic states `z`
+//! The paper's trim: gradient descent on `J(v) = ½ Σ (wᵢ fᵢ(v))²` over the six trim variables
+//! `v` (sticks, pitch, roll), `f` the six body accelerations, with the ten periodic states `z`
 //! (flap of both rotors, inflow) solved inside each iteration (docs/model.md §10).
 //!
+//! - Equations: the paper does not say in which units its six equations enter J; J's minimum,
+//!   `F = 0`, does not depend on them, the descent's speed does. The weights `w` equilibrate
+//!   the reduced Jacobian (Ruiz 2001), renewed every 20 iterations: every weighted equation is
+//!   equally sensitive to the trim variables. (With g and rad/s² as units and no weights the
+//!   same descent needs 1 800-9 100 iterations on the elastic aircraft, 150-2 900 on the rigid
+//!   one; with the weights 34-142 and 52-364.)
 //! - Inner loop: for a given `v`, Newton's method on the periodic rates `g(v, z) = 0` with the
 //!   Jacobian `∂g/∂z` of the current iterate, to a scaled residual of 1e-13, far below both the
 //!   trim's tolerance on them (1e-9) and the relative step of the finite differences (1e-7):
@@ -26,6 +32,28 @@ use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 const INNER_TOL: f64 = 1e-13;
 /// Costs kept for the non-monotone line search.
 const MEMORY: usize = 10;
+/// Iterations between two equilibrations of the equations' weights.
+const REWEIGHT: usize = 20;
+
+/// Row weights `w` that equilibrate `G` (Ruiz 2001: alternate row and column scalings by the
+/// square roots of their largest entries, 20 sweeps): each weighted equation `w_i f_i` then has
+/// the same largest sensitivity to the (scaled) trim variables.
+fn equilibrated_rows(g: &SMatrix<f64, 6, 6>) -> [f64; 6] {
+    let mut a = *g;
+    let mut w = [1.0f64; 6];
+    for _ in 0..20 {
+        for (i, wi) in w.iter_mut().enumerate() {
+            let m = a.row(i).amax().sqrt().max(1e-300);
+            *wi /= m;
+            a.row_mut(i).scale_mut(1.0 / m);
+        }
+        for k in 0..6 {
+            let m = a.column(k).amax().sqrt().max(1e-300);
+            a.column_mut(k).scale_mut(1.0 / m);
+        }
+    }
+    w
+}
 
 type Lu = nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>;
 
@@ -112,7 +140,9 @@ pub(super) fn solve(
 ) -> Result<usize, TrimFailure> {
     let mut v: [f64; 6] = unknowns[0..6].try_into().unwrap();
     let mut z: [f64; 10] = unknowns[6..16].try_into().unwrap();
-    let cost = |r: &[f64; 16]| 0.5 * r[0..6].iter().map(|x| x * x).sum::<f64>();
+    // the equations' weights, renewed every REWEIGHT iterations (J changes then: the line
+    // search's memory restarts with it)
+    let mut weights = [1.0f64; 6];
     // the periodic states of the initial guess
     let r0 = eval(h, c, &v, &z, evals);
     let mut lu = periodic_jacobian(h, c, &v, &z, &r0, evals).lu();
@@ -120,6 +150,7 @@ pub(super) fn solve(
         .ok_or_else(|| failure(0, &r0, "the periodic states have no solution at the initial guess"))?;
     let mut history = [f64::NEG_INFINITY; MEMORY];
     let mut prev: Option<(SVector<f64, 6>, SVector<f64, 6>)> = None;
+    let cost_w = |r: &[f64; 16], w: &[f64; 6]| 0.5 * r[0..6].iter().zip(w).map(|(x, w)| (w * x) * (w * x)).sum::<f64>();
     for it in 0..max_iter {
         if converged(&r) {
             unknowns[0..6].copy_from_slice(&v);
@@ -127,7 +158,9 @@ pub(super) fn solve(
             return Ok(it);
         }
         clock.tick(it, &r).map_err(|reason| failure(it, &r, reason))?;
-        history[it % MEMORY] = cost(&r);
+        if it % REWEIGHT != 0 {
+            history[it % MEMORY] = cost_w(&r, &weights);
+        }
         // the full Jacobian at (v, z*): its periodic block serves the inner loop, and the
         // reduced Jacobian G = J_vv − J_vz J_zz⁻¹ J_zv the gradient
         let mut x = [0.0; 16];
@@ -149,7 +182,15 @@ pub(super) fn solve(
         let g = SMatrix::<f64, 6, 6>::from_fn(|i, k| {
             jac[(i, k)] - (0..10).map(|l| jac[(i, 6 + l)] * dz[(l, k)]).sum::<f64>()
         });
-        let f = SVector::<f64, 6>::from_column_slice(&r[..6]);
+        if it % REWEIGHT == 0 {
+            weights = equilibrated_rows(&g);
+            history = [f64::NEG_INFINITY; MEMORY];
+            history[it % MEMORY] = cost_w(&r, &weights);
+            prev = None;
+        }
+        let wv = SVector::<f64, 6>::from_column_slice(&weights);
+        let g = SMatrix::<f64, 6, 6>::from_fn(|i, k| g[(i, k)] * weights[i]);
+        let f = SVector::<f64, 6>::from_column_slice(&r[..6]).component_mul(&wv);
         let grad = g.transpose() * f;
         // scaled variables s_k = d_k v_k with d_k the k-th column norm of G: the gradient in s
         // is grad_k / d_k, a step Δs = −α grad_s is Δv_k = −α grad_k / d_k²
@@ -185,7 +226,7 @@ pub(super) fn solve(
             }
             let mut zt = z;
             if let Some(rt) = solve_periodic(h, c, &vt, &mut zt, &mut lu, evals) {
-                if cost(&rt) <= reference + 1e-4 * alpha * slope {
+                if cost_w(&rt, &weights) <= reference + 1e-4 * alpha * slope {
                     v = vt;
                     z = zt;
                     r = rt;

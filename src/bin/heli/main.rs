@@ -2,6 +2,7 @@
 //! each (a new command is a new module and one row of [`COMMANDS`]), and answers `heli --help`,
 //! `heli help COMMAND` and `heli --version`; `heli COMMAND --help` is the command's own.
 
+mod linearize;
 mod model_description;
 mod options;
 mod simulate;
@@ -27,6 +28,13 @@ const COMMANDS: &[Command] = &[
         summary: simulate::SUMMARY,
         help: simulate::help,
         run: simulate::run,
+    },
+    Command {
+        name: "linearize",
+        args: "--speed A[:B[:STEP]] --out DIR [OPTIONS]",
+        summary: linearize::SUMMARY,
+        help: linearize::help,
+        run: linearize::run,
     },
     Command {
         name: "model-description",
@@ -109,7 +117,7 @@ mod tests {
     fn help_is_not_an_argument() {
         // `heli simulate --help` once read `--help` as the scenario's name
         let args = |a: &[&str]| a.iter().map(|s| s.to_string()).collect::<Vec<_>>();
-        for c in ["trim", "simulate", "model-description"] {
+        for c in ["trim", "simulate", "linearize", "model-description"] {
             assert_eq!(run(&args(&[c, "--help"])), Ok(()));
             assert_eq!(run(&args(&["help", c])), Ok(()));
         }

@@ -244,20 +244,24 @@ pub fn run(args: &[String]) -> Result<(), String> {
     Ok(())
 }
 
-/// The plots of a scenario by the repository's `scripts/plot_scenario.py`: the one in the current
-/// folder, else the one of the clone this binary was built from; the venv's Python if there is one.
+/// The plots of a scenario by the repository's `scripts/plot_scenario.py`.
 fn plot(name: &str, dir: &Path) {
-    const SCRIPT: &str = "scripts/plot_scenario.py";
-    let root = if Path::new(SCRIPT).exists() { Path::new("") } else { Path::new(env!("CARGO_MANIFEST_DIR")) };
+    python_script("scripts/plot_scenario.py", &[std::ffi::OsStr::new(name), dir.as_os_str()]);
+}
+
+/// Run one of the repository's plotting scripts with `args`: the one in the current folder, else
+/// the one of the clone this binary was built from; the venv's Python if there is one. Says on
+/// stderr when it could not (the CSVs are written anyway).
+pub fn python_script(script: &str, args: &[&std::ffi::OsStr]) {
+    let root = if Path::new(script).exists() { Path::new("") } else { Path::new(env!("CARGO_MANIFEST_DIR")) };
     let venv = root.join(".venv/bin/python");
     let py = if venv.exists() { venv } else { PathBuf::from("python3") };
-    let status = std::process::Command::new(&py).arg(root.join(SCRIPT)).arg(name).arg(dir).status();
+    let status = std::process::Command::new(&py).arg(root.join(script)).args(args).status();
     match status {
         Ok(st) if st.success() => {}
         _ => eprintln!(
-            "heli: plots not written (needs {} and matplotlib: scripts/setup-venv); CSVs are in {}",
-            root.join(SCRIPT).display(),
-            dir.display()
+            "heli: plots not written (needs {} and matplotlib: scripts/setup-venv); the CSVs are written",
+            root.join(script).display()
         ),
     }
 }
