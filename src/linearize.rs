@@ -17,8 +17,11 @@
 //!   `A_qs = A_ss − A_sf A_ff⁻¹ A_fs`, `B_qs = B_s − A_sf A_ff⁻¹ B_f` (s the body, attitude and
 //!   position states), the rotor following the body at every instant. With the coupled
 //!   accelerations this carries the blades' inertia: the quasi-static rotor of a stiff blade
-//!   adds its rotational inertia to the airframe's. The derivatives are the rows u̇ … ṙ of
-//!   `A_qs` over u … r, less the kinematic terms of the body axes (`u̇ = X − qw + rv …`:
+//!   adds its rotational inertia to the airframe's. The velocities are then referred to the
+//!   aircraft's centre of mass (TM-85890's reference; the model's body origin is the CG of the
+//!   airframe without the main-rotor blades, 0.11 m below it): `V_cg = V + ω × r_cg`, a
+//!   similarity transform of `A_qs`. The derivatives are the rows u̇ … ṙ of that matrix over
+//!   u … r, less the kinematic terms of the body axes (`u̇ = X − qw + rv …`:
 //!   `X_q = ∂u̇/∂q + w₀` etc.), i.e. force and moment derivatives per unit mass and inertia
 //!   (moments: the primed form, `ṗ` per unit of each state, the product of inertia included);
 //!   and the control derivatives per % of stick.
@@ -240,13 +243,14 @@ pub struct Derivatives {
     /// In the order of [`derivative_names`]: 36 stability derivatives (SI: 1/s, m/(s rad),
     /// rad/(m s), 1/s), then 24 control derivatives (m/s² and rad/s² per % of stick).
     pub values: Vec<f64>,
-    /// `A_qs` (12 × 12, states u … down) and `B_qs` (12 × 4).
+    /// `A_qs` (12 × 12, states u … down, the velocities of the centre of mass) and `B_qs` (12 × 4).
     pub a_qs: DMatrix<f64>,
     pub b_qs: DMatrix<f64>,
 }
 
-/// Residualize the rotor states and read off the derivatives (module doc).
-pub fn quasi_static_derivatives(lin: &Linearization, trim: &Trim) -> Option<Derivatives> {
+/// Residualize the rotor states, refer the velocities to the centre of mass and read off the
+/// derivatives (module doc).
+pub fn quasi_static_derivatives(h: &Helicopter, lin: &Linearization, trim: &Trim) -> Option<Derivatives> {
     let s = FIRST_ROTOR_STATE;
     let nf = N_STATES - s;
     let a = &lin.a;
@@ -259,7 +263,25 @@ pub fn quasi_static_derivatives(lin: &Linearization, trim: &Trim) -> Option<Deri
     let x_fb = lu.solve(&lin.b.view((s, 0), (nf, N_INPUTS)).into_owned())?;
     let a_qs = a_ss - a_sf * x_fs;
     let b_qs = lin.b.view((0, 0), (s, N_INPUTS)) - a_sf * x_fb;
-    let (u0, v0, w0) = (trim.state[0], trim.state[1], trim.state[2]);
+    // x_cg = S x with V_cg = V + ω × r_cg = V − [r_cg]× ω: A_cg = S A S⁻¹, B_cg = S B
+    let rc = h.centre_of_mass();
+    let skew = nalgebra::Matrix3::new(0.0, -rc.z, rc.y, rc.z, 0.0, -rc.x, -rc.y, rc.x, 0.0);
+    let mut sm = DMatrix::<f64>::identity(s, s);
+    let mut sm_inv = DMatrix::<f64>::identity(s, s);
+    for i in 0..3 {
+        for j in 0..3 {
+            sm[(i, 3 + j)] = -skew[(i, j)];
+            sm_inv[(i, 3 + j)] = skew[(i, j)];
+        }
+    }
+    let a_qs = &sm * a_qs * &sm_inv;
+    let b_qs = &sm * b_qs;
+    let mut x_cg = [0.0; 6];
+    let v_cg = nalgebra::Vector3::new(trim.state[0], trim.state[1], trim.state[2])
+        + nalgebra::Vector3::new(trim.state[3], trim.state[4], trim.state[5]).cross(&rc);
+    x_cg[..3].copy_from_slice(v_cg.as_slice());
+    x_cg[3..].copy_from_slice(&trim.state[3..6]);
+    let (u0, v0, w0) = (x_cg[0], x_cg[1], x_cg[2]);
     let (p0, q0, r0) = (trim.state[3], trim.state[4], trim.state[5]);
     // the kinematic terms of u̇ = X − qw + rv, v̇ = Y − ru + pw, ẇ = Z − pv + qu, per state
     let kin = |row: usize, col: usize| -> f64 {
@@ -322,7 +344,7 @@ pub fn step_study(h: &Helicopter, trim: &Trim) -> Vec<StepStudyRow> {
                 col_change = col_change.max((x.a.column(j) - y.a.column(j)).amax() / big);
             }
         }
-        let der = |l: &Linearization| quasi_static_derivatives(l, trim).map(|d| d.values);
+        let der = |l: &Linearization| quasi_static_derivatives(h, l, trim).map(|d| d.values);
         let deriv_change = match (der(x), der(y)) {
             (Some(dx), Some(dy)) => derivative_groups()
                 .iter()

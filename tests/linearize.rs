@@ -22,8 +22,8 @@ fn trimmed(elastic: bool, v: f64) -> (Helicopter, Trim) {
     (h, t)
 }
 
-fn derivative(lin: &helielastic::linearize::Linearization, t: &Trim, name: &str) -> f64 {
-    let d = quasi_static_derivatives(lin, t).unwrap();
+fn derivative(h: &Helicopter, lin: &helielastic::linearize::Linearization, t: &Trim, name: &str) -> f64 {
+    let d = quasi_static_derivatives(h, lin, t).unwrap();
     d.values[derivative_names().iter().position(|n| n == name).unwrap()]
 }
 
@@ -59,7 +59,7 @@ fn hover_heave_damping_is_momentum_theorys() {
     // the wake on the airframe: within 25 % is what the formula can promise.
     let (h, t) = trimmed(true, 0.0);
     let lin = linearize(&h, &t, STEP_FACTOR);
-    let zw = derivative(&lin, &t, "Zw");
+    let zw = derivative(&h, &lin, &t, "Zw");
     let rho = isa(ALT).density;
     let (r, omr) = (h.main.radius, h.main.tip_speed());
     let area = PI * r * r;

@@ -315,6 +315,19 @@ impl Helicopter {
         })
     }
 
+    /// The aircraft's centre of mass relative to the body origin (the rigid airframe's CG),
+    /// body axes, m: the rotors' blades that the airframe does not carry at their hubs
+    /// (undeflected), docs/model.md §7.
+    pub fn centre_of_mass(&self) -> Vector3<f64> {
+        let mut first = Vector3::zeros();
+        for r in [&self.main, &self.tail] {
+            if !r.mass_in_airframe {
+                first += r.hub * (r.blades as f64 * r.blade_mass);
+            }
+        }
+        first / self.mass
+    }
+
     /// Body-to-NED rotation matrix from the Euler angles (ZYX).
     pub fn body_to_ned(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
         let (sf, cf) = phi.sin_cos();

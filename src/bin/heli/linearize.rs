@@ -176,7 +176,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
                 m.time_to_double_or_half()
             );
         }
-        let d = quasi_static_derivatives(&lin, &t)
+        let d = quasi_static_derivatives(&heli, &lin, &t)
             .ok_or(format!("at {v} m/s: the rotor states' block of A is singular"))?;
         deriv_csv += &format!("{v:.4}");
         for x in &d.values {
