@@ -97,13 +97,15 @@ fn staggered_agrees_with_dormand_prince_and_converges(staggered: IntegratorKind)
 // ------------------------------------------------------------------ 12. communication step
 
 /// The scale a signal's difference is measured against: its range in `run`, or the largest
-/// range of the signals of its kind (the body rates p, q, r; the attitudes φ, θ, ψ) if that is
-/// larger. The schemes' errors follow the dynamics of the whole coupled system, not how far one
+/// range of the signals of its kind (the body velocities u, v, w; the body rates p, q, r; the
+/// attitudes φ, θ, ψ) if that is larger. The schemes' errors follow the dynamics of the whole coupled system, not how far one
 /// state happens to move: with GenHel's collective → pedal crossfeed the yaw rate barely moves
 /// in the collective step (range 0.011 rad/s over 3 s, against 0.074 with the crossfeed
-/// reversed) while its communication-step difference is the same 1.2-1.5e-6 rad/s.
+/// reversed) while its communication-step difference is the same 1.2-1.5e-6 rad/s; the side
+/// velocity v likewise.
 fn scale(run: &[(f64, helielastic::vocabulary::Outputs)], s: &str) -> f64 {
     let group: &[&str] = match s {
+        "u" | "v" | "w" => &["u", "v", "w"],
         "p" | "q" | "r" => &["p", "q", "r"],
         "phi" | "theta" | "psi" => &["phi", "theta", "psi"],
         _ => &[],
@@ -123,8 +125,8 @@ fn communication_step_does_not_change_the_trajectory() {
     // default) and 2e-7 at rel_tol 1e-9. With the rotors' inertial coupling to the body
     // (docs/model.md §7) the body-flap modes are faster and at rel_tol 1e-9 Dormand-Prince takes
     // longer steps (4 ms, against 1.8 ms before): the Newmark step follows it and its truncation
-    // error dominates: 1.3e-4 at the default tolerances and Newmark step, 6e-6 at 0.9 ms,
-    // 9.7e-5 at rel_tol 1e-9. Asserted: DP, the staggered scheme at rel_tol 1e-9 and, in the
+    // error dominates: 5.3e-5 at the default tolerances and Newmark step, 2.7e-6 at 0.9 ms,
+    // 4.6e-5 at rel_tol 1e-9 (each signal against the largest range of its kind, see `scale`). Asserted: DP, the staggered scheme at rel_tol 1e-9 and, in the
     // next test, at the default tolerances.
     let cases = [
         ("Dormand-Prince", base(IntegratorKind::DormandPrince), true),

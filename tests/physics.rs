@@ -14,7 +14,7 @@ use helielastic::vocabulary::Parameters;
 use nalgebra::{DMatrix, DVector, Vector3};
 use std::f64::consts::PI;
 
-const OMEGA: f64 = 26.83;
+const OMEGA: f64 = 27.0; // the default rotor speed (GenHel, TM-85890)
 
 // ------------------------------------------------------------------ 1. rigid flap frequency
 

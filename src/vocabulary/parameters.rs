@@ -80,7 +80,8 @@ impl Default for Parameters {
             nr: 10,
             nw: 20,
             mass: 7257.9,
-            rotor_speed: 26.83,
+            // GenHel and TM-85890 (258 rpm); the paper prints 26.83 rad/s, the rotor radius in feet
+            rotor_speed: 27.0,
             initial_airspeed: 51.44,
             initial_altitude: 1600.2,
             initial_heading: 0.0,

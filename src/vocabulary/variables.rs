@@ -249,8 +249,6 @@ const fn output(id: Id, vr: u32, name: &'static str, unit: &'static str, descrip
 use Id::*;
 use Type::{Boolean, Integer, Real, String as Str};
 
-const STICK: &str = "added to the trimmed stick position, percent of full travel";
-
 /// The variables, in the order of `<ModelVariables>` (the 1-based index in this slice is the
 /// `index` used by `<ModelStructure>`, FMI 2.0 §2.2.8).
 pub const VARIABLES: &[Variable] = &[
@@ -265,8 +263,8 @@ pub const VARIABLES: &[Variable] = &[
         "number of azimuth stations of the main rotor"),
     param(Mass, 5, "mass", Real, "kg", Start::Real(7257.9), Some(1000.0), Some(20000.0),
         "gross mass"),
-    param(RotorSpeed, 6, "rotor_speed", Real, "rad/s", Start::Real(26.83), Some(10.0), Some(60.0),
-        "main-rotor speed, held constant"),
+    param(RotorSpeed, 6, "rotor_speed", Real, "rad/s", Start::Real(27.0), Some(10.0), Some(60.0),
+        "main-rotor speed, held constant (GenHel and TM-85890: 27.0 rad/s, 258 rpm; the paper prints 26.83, which is the UH-60A's rotor radius in feet)"),
     param(InitialAirspeed, 7, "initial_airspeed", Real, "m/s", Start::Real(51.44), Some(0.0), Some(90.0),
         "initial (trim) true airspeed"),
     param(InitialAltitude, 8, "initial_altitude", Real, "m", Start::Real(1600.2), Some(10.0), Some(6000.0),
@@ -288,10 +286,10 @@ pub const VARIABLES: &[Variable] = &[
     param(NewmarkMaxStep, 16, "newmark_max_step", Real, "s", Start::Real(0.005), Some(1e-4), Some(0.05),
         "largest Newmark step of the blade modal system"),
     // ---------------- inputs (value references 100..) ----------------
-    input(CollectiveDelta, 100, "collective_delta", "%", STICK),
-    input(LateralDelta, 101, "lateral_delta", "%", STICK),
-    input(LongitudinalDelta, 102, "longitudinal_delta", "%", STICK),
-    input(PedalDelta, 103, "pedal_delta", "%", STICK),
+    input(CollectiveDelta, 100, "collective_delta", "%", "added to the trimmed collective stick, percent of full travel (0 % = full down, 100 % = full up)"),
+    input(LateralDelta, 101, "lateral_delta", "%", "added to the trimmed lateral stick, percent of full travel (0 % = full left, 100 % = full right)"),
+    input(LongitudinalDelta, 102, "longitudinal_delta", "%", "added to the trimmed longitudinal stick, percent of full travel (0 % = full aft, 100 % = full forward)"),
+    input(PedalDelta, 103, "pedal_delta", "%", "added to the trimmed pedal position, percent of full travel (0 % = full left pedal, 100 % = full right pedal)"),
     input(WindNorth, 104, "wind_north", "m/s", "wind towards north (NED), added to the built-in shear"),
     input(WindEast, 105, "wind_east", "m/s", "wind towards east (NED), added to the built-in shear"),
     input(WindDown, 106, "wind_down", "m/s", "wind downwards (NED), added to the built-in shear"),
@@ -318,20 +316,20 @@ pub const VARIABLES: &[Variable] = &[
     output(Lambda1s, 219, "lambda1s", "1", "sine inflow ratio of the main rotor"),
     output(Thrust, 220, "thrust", "N", "main-rotor thrust"),
     output(MainRotorPower, 221, "main_rotor_power", "W", "main-rotor shaft power"),
-    output(RotorX, 222, "rotor_X", "N", "main-rotor force, body x axis"),
-    output(RotorY, 223, "rotor_Y", "N", "main-rotor force, body y axis"),
-    output(RotorZ, 224, "rotor_Z", "N", "main-rotor force, body z axis"),
-    output(RotorL, 225, "rotor_L", "N.m", "main-rotor moment about the body x axis (roll)"),
-    output(RotorM, 226, "rotor_M", "N.m", "main-rotor moment about the body y axis (pitch)"),
-    output(RotorN, 227, "rotor_N", "N.m", "main-rotor moment about the body z axis (yaw)"),
-    output(Theta0Main, 228, "theta0_main", "rad", "main-rotor collective pitch"),
-    output(A1c, 229, "A1c", "rad", "main-rotor lateral cyclic pitch"),
-    output(B1c, 230, "B1c", "rad", "main-rotor longitudinal cyclic pitch"),
-    output(Theta0Tail, 231, "theta0_tail", "rad", "tail-rotor collective pitch"),
-    output(CollectivePct, 232, "collective_pct", "%", "collective stick position, percent of full travel"),
-    output(LateralPct, 233, "lateral_pct", "%", "lateral stick position, percent of full travel"),
-    output(LongitudinalPct, 234, "longitudinal_pct", "%", "longitudinal stick position, percent of full travel"),
-    output(PedalPct, 235, "pedal_pct", "%", "pedal position, percent of full travel"),
+    output(RotorX, 222, "rotor_X", "N", "main-rotor hub force on the airframe (aerodynamic, and the blades' inertia and weight), body x axis"),
+    output(RotorY, 223, "rotor_Y", "N", "main-rotor hub force on the airframe (aerodynamic, and the blades' inertia and weight), body y axis"),
+    output(RotorZ, 224, "rotor_Z", "N", "main-rotor hub force on the airframe (aerodynamic, and the blades' inertia and weight), body z axis"),
+    output(RotorL, 225, "rotor_L", "N.m", "main-rotor hub moment on the airframe about the hub, body x axis (roll)"),
+    output(RotorM, 226, "rotor_M", "N.m", "main-rotor hub moment on the airframe about the hub, body y axis (pitch)"),
+    output(RotorN, 227, "rotor_N", "N.m", "main-rotor hub moment on the airframe about the hub, body z axis (yaw)"),
+    output(Theta0Main, 228, "theta0_main", "rad", "main-rotor collective pitch (at the root of the twist table)"),
+    output(A1c, 229, "A1c", "rad", "main-rotor lateral cyclic pitch, the cos(psi + phase) coefficient (positive tilts the disc left)"),
+    output(B1c, 230, "B1c", "rad", "main-rotor longitudinal cyclic pitch, the sin(psi + phase) coefficient (negative tilts the disc forward)"),
+    output(Theta0Tail, 231, "theta0_tail", "rad", "tail-rotor blade pitch at the root of its linear twist (GenHel's collective plus its 5 deg bias)"),
+    output(CollectivePct, 232, "collective_pct", "%", "collective stick position, percent of full travel (0 % = full down)"),
+    output(LateralPct, 233, "lateral_pct", "%", "lateral stick position, percent of full travel (100 % = full right)"),
+    output(LongitudinalPct, 234, "longitudinal_pct", "%", "longitudinal stick position, percent of full travel (100 % = full forward)"),
+    output(PedalPct, 235, "pedal_pct", "%", "pedal position, percent of full travel (100 % = full right pedal)"),
 ];
 
 /// The row with value reference `vr`, if any.
