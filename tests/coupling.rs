@@ -17,7 +17,7 @@
 //! (the blades' radial integrals m_b, ∫mr, I_rr, M*, S0, S1 and the rotating-frame kinematics
 //! of docs/model.md §3), independently of the model's closed-form sums.
 
-use helielastic::integrate::DormandPrince;
+use helielastic::integrate::{DormandPrince, EmbeddedRk};
 use helielastic::physics::aircraft::Aircraft;
 use helielastic::physics::atmosphere::G0;
 use helielastic::physics::controls::Sticks;
@@ -196,7 +196,7 @@ fn free_flight(elastic: bool) {
     let revolutions = 10.0;
     let t_end = revolutions * 2.0 * PI / h.main.omega;
     // Dormand-Prince 5(4) at rtol 1e-12: its local errors sum to far below the 1e-8 bound
-    let mut dp = DormandPrince::new(N_STATES, 1e-12, 1e-12);
+    let mut dp = EmbeddedRk::new(&DormandPrince, N_STATES, 1e-12, 1e-12);
     let mut f = |_t: f64, y: &[f64], dy: &mut [f64]| -> Result<(), ()> {
         let xs: StateVec = y.try_into().unwrap();
         dy.copy_from_slice(&h.eval(0.0, &xs, &sticks, &Vector3::zeros()).dx);
