@@ -13,7 +13,7 @@
 //! ## State vector (SI)
 //! | index | states |
 //! |---|---|
-//! | 0-2 | body velocity u, v, w relative to the earth, m/s |
+//! | 0-2 | body velocity u, v, w of the body origin (the rigid airframe's CG) relative to the earth, m/s |
 //! | 3-5 | body rates p, q, r, rad/s |
 //! | 6-8 | Euler angles φ, θ, ψ (ZYX), rad |
 //! | 9-11 | NED position north, east, down, m |
@@ -144,7 +144,8 @@ pub struct Eval {
     pub tail: RotorLoads,
     pub airframe: AirframeLoads,
     pub angles: BladeAngles,
-    /// Main-rotor hub force and moment about the CG, body axes.
+    /// Main-rotor hub force on the airframe (aerodynamic, and the blades' inertia and weight)
+    /// and its moment about the body origin, body axes.
     pub main_force_body: Vector3<f64>,
     pub main_moment_body: Vector3<f64>,
     /// The main-rotor hub moment about the hub (body axes).
