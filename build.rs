@@ -11,6 +11,8 @@ mod common;
 mod scalar_variable;
 #[path = "modelDescription/schema.rs"]
 mod schema;
+#[path = "src/vocabulary/units.rs"]
+mod units;
 // (the re-exports and macros the crate uses are unused here)
 #[allow(unused_imports)]
 #[path = "src/vocabulary/variables.rs"]
@@ -19,6 +21,7 @@ mod variables;
 fn main() {
     println!("cargo:rerun-if-changed=build.rs");
     println!("cargo:rerun-if-changed=src/vocabulary/variables.rs");
+    println!("cargo:rerun-if-changed=src/vocabulary/units.rs");
     common::rerun_if_changed("");
     let (guid, xml) = common::model_description(
         "HeliElastic",

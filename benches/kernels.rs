@@ -1,5 +1,5 @@
 //! Criterion benchmarks of HeliElastic's hot paths (docs/performance.md), all at the default
-//! flight condition (100 kt = 51.44 m/s, 1600 m, UH-60A, elastic blade, Nr = 10, Nw = 20):
+//! flight condition (100 kt = 51.444 m/s, 1600 m, UH-60A, elastic blade, Nr = 10, Nw = 20):
 //!
 //! * `rotor_loads`: `Rotor::loads` of the main rotor at the trimmed state (the Nr × Nw
 //!   blade-element summation, the multi-blade flap equations, Pitt-Peters rates);
@@ -22,6 +22,7 @@ mod model;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use helielastic::trim::{self, TrimCondition, TrimMethod};
+use helielastic::vocabulary::units::KNOT;
 use helielastic::vocabulary::IntegratorKind;
 use std::hint::black_box;
 
@@ -64,7 +65,7 @@ fn do_step(c: &mut Criterion) {
 
 fn trim_newton(c: &mut Criterion) {
     let sim = model::trimmed(10, 20, IntegratorKind::NewmarkDormandPrince);
-    let cond = TrimCondition::level(51.44, 1600.2);
+    let cond = TrimCondition::level(100.0 * KNOT, 1600.2);
     c.bench_function("trim_newton_100kt", |b| {
         b.iter(|| black_box(trim::trim(sim.helicopter(), black_box(&cond), TrimMethod::Newton).expect("trim")))
     });

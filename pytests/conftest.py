@@ -37,6 +37,9 @@ INPUTS = (
 ).split()
 
 # Small rotor discretisation for the tests that do not need the defaults (speed on 2 cores).
+# 100 kt in m/s (1 kt = 1852 m per hour), the FMU's default initial_airspeed
+KNOT = 1852 / 3600  # m/s, as src/vocabulary/units.rs
+KT100 = 100 * KNOT
 FAST = {"Nr": 5, "Nw": 12, "elastic_blade": False}
 
 

@@ -16,7 +16,7 @@ import pytest
 from fmpy import extract, read_model_description
 from fmpy.validation import validate_fmu
 
-from conftest import FAST, ROOT, Heli
+from conftest import KT100, FAST, ROOT, Heli
 
 sys.path.insert(0, str(ROOT / "scripts"))
 import coupling  # noqa: E402
@@ -125,8 +125,8 @@ def test_wind_from_the_shear_fmu_matches_the_built_in_shear(make, shear_refs, in
     assert np.array_equal(y[:51], ref[:51]), "identical before the shear starts at 0.5 s"
 
 
-DAMPER_CONFIGS = {"rigid-coarse": dict(FAST, initial_airspeed=51.44), "elastic-default": dict(initial_airspeed=51.44),
-                  "elastic-realtime": dict(initial_airspeed=51.44, integrator=2)}
+DAMPER_CONFIGS = {"rigid-coarse": dict(FAST, initial_airspeed=KT100), "elastic-default": dict(initial_airspeed=KT100),
+                  "elastic-realtime": dict(initial_airspeed=KT100, integrator=2)}
 
 
 def damper_run(make, start, closed, n=1000):

@@ -13,7 +13,7 @@ PARAMETERS = {
     "Nw": ("Integer", 20),
     "mass": ("Real", 7257.9),
     "rotor_speed": ("Real", None),
-    "initial_airspeed": ("Real", 51.44),
+    "initial_airspeed": ("Real", 100 * (1852 / 3600)),
     "initial_altitude": ("Real", 1600.2),
     "initial_heading": ("Real", 0.0),
     "trim_on_init": ("Boolean", True),

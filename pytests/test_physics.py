@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 from fmpy import simulate_fmu
 
-from conftest import FAST, INPUTS
+from conftest import KT100, FAST, INPUTS
 
 G = 9.80665
 OUT = ["thrust", "vertical_speed", "altitude", "airspeed", "p", "q", "r", "phi", "theta",
@@ -29,7 +29,7 @@ def simulate(fmu_path, start, stop, collective=None):
 
 
 # rigid blades on a coarse rotor grid, and the shipped defaults (elastic blades, Nr = 10, Nw = 20)
-CONFIGS = {"rigid-coarse": dict(FAST, initial_airspeed=51.44), "elastic-default": {}}
+CONFIGS = {"rigid-coarse": dict(FAST, initial_airspeed=KT100), "elastic-default": {}}
 
 
 @pytest.fixture(scope="module", params=list(CONFIGS))
@@ -65,7 +65,7 @@ def step_run(fmu_path, config):
 def test_trim_starts_at_the_requested_flight_condition(trim_run):
     r = trim_run[0]
     assert r["time"] == pytest.approx(0.0)
-    assert r["airspeed"] == pytest.approx(51.44, abs=0.05)
+    assert r["airspeed"] == pytest.approx(KT100, abs=0.05)
     assert r["altitude"] == pytest.approx(1600.2, abs=1e-6)
     # level flight: the rotor carries the weight (thrust within 15 % of m g; fuselage/tail share the rest)
     assert 0.85 * 7257.9 * G < r["thrust"] < 1.15 * 7257.9 * G

@@ -3,7 +3,7 @@ compared with FMPy's FMU2Slave stepping the same way."""
 import numpy as np
 import pytest
 
-from conftest import FAST, OUTPUTS, assert_close_rel, run_fixed_steps
+from conftest import KT100, FAST, OUTPUTS, assert_close_rel, run_fixed_steps
 
 from libcosimpy.CosimEnums import CosimVariableType  # noqa: E402
 from libcosimpy.CosimExecution import CosimExecution  # noqa: E402
@@ -15,7 +15,7 @@ from libcosimpy.CosimSlave import CosimLocalSlave  # noqa: E402
 H_NS = 10_000_000  # 0.01 s in libcosim's nanoseconds
 N = 100
 T_STEP = 0.5
-START = dict(FAST, initial_airspeed=51.44)
+START = dict(FAST, initial_airspeed=KT100)
 
 
 def run_libcosim(fmu_path, variables):

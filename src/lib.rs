@@ -7,8 +7,8 @@
 //!
 //! ## Layers, from the bottom up
 //! No module imports from a layer above its own.
-//! * [`units`]: the conversions of the edges (knots), SI everywhere else.
-//! * [`vocabulary`]: errors, parameters, inputs, outputs and the FMU's variable table.
+//! * [`vocabulary`]: errors, parameters, inputs, outputs, the FMU's variable table, and the
+//!   units of the edges (knots; SI everywhere else).
 //! * [`integrate`]: the numerics (embedded Runge-Kutta pairs, Newmark-β), knowing nothing of
 //!   helicopters.
 //! * [`physics`]: the aircraft data and the helicopter `Ẋ = f(X, U, t)`.
@@ -28,7 +28,7 @@ pub mod integrate;
 pub mod physics;
 pub mod simulation;
 pub mod trim;
-pub mod units;
+
 pub mod vocabulary;
 
 pub mod fmi;

@@ -7,13 +7,14 @@ mod common_physics;
 
 use common_physics::*;
 use helielastic::simulation::{Simulation, Snapshot};
+use helielastic::vocabulary::units::KNOT;
 use helielastic::vocabulary::{Inputs, IntegratorKind, Parameters};
 
 const SIGNALS: [&str; 7] = ["vertical_speed", "p", "q", "r", "phi", "theta", "psi"];
 
 fn base(integrator: IntegratorKind) -> Parameters {
-    // trim at 100 kt (51.44 m/s, the paper's collective-step case), elastic 46.39 rad/s
-    Parameters { integrator, initial_airspeed: 51.44, ..Parameters::default() }
+    // trim at 100 kt (51.444 m/s, the paper's collective-step case), elastic 46.39 rad/s
+    Parameters { integrator, initial_airspeed: 100.0 * KNOT, ..Parameters::default() }
 }
 
 fn fine(p: Parameters) -> Parameters {

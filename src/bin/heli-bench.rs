@@ -30,6 +30,7 @@ mod model;
 
 use fmu::{output_vrs, Fmu};
 use helielastic::trim::{self, TrimCondition, TrimMethod};
+use helielastic::vocabulary::units::KNOT;
 use helielastic::vocabulary::IntegratorKind;
 use std::hint::black_box;
 use std::time::Instant;
@@ -270,7 +271,7 @@ fn trim_bench(a: &Args) {
     let nw: i32 = a.get("--nw", 20);
     let sim = model::trimmed(nr, nw, IntegratorKind::NewmarkDormandPrince);
     let heli = sim.helicopter();
-    let cond = TrimCondition::level(51.44, 1600.2);
+    let cond = TrimCondition::level(100.0 * KNOT, 1600.2);
     let mut cpu = Vec::new();
     let mut last = None;
     // 20 trims per timed block: the thread CPU clock of some VMs ticks in milliseconds
@@ -458,7 +459,7 @@ fn kernel(a: &Args) {
         }
         "trim" => {
             let sim = model::trimmed(10, 20, IntegratorKind::NewmarkDormandPrince);
-            let cond = TrimCondition::level(51.44, 1600.2);
+            let cond = TrimCondition::level(100.0 * KNOT, 1600.2);
             for _ in 0..n {
                 black_box(trim::trim(sim.helicopter(), &cond, TrimMethod::Newton).expect("trim"));
             }

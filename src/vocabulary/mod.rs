@@ -7,6 +7,7 @@ pub mod error;
 pub mod parameters;
 pub mod scalar_variable;
 pub mod signals;
+pub mod units;
 pub mod variables;
 
 pub use error::ModelError;

@@ -20,6 +20,7 @@
 
 use super::scalar_variable::{parameter, signal};
 pub use super::scalar_variable::{Causality, Initial, Start, Type, UnitDef, Value, Variability, Variable, UNITS};
+use super::units::KNOT;
 
 /// A row of HeliElastic's table.
 pub type Var = Variable<Id>;
@@ -168,7 +169,7 @@ const PARAMETER_ROWS: [Var; 16] = [
         "gross mass"),
     parameter(P(RotorSpeed), 6, "rotor_speed", Real, "rad/s", Start::Real(26.83), Some(10.0), Some(60.0),
         "main-rotor speed, held constant"),
-    parameter(P(InitialAirspeed), 7, "initial_airspeed", Real, "m/s", Start::Real(51.44), Some(0.0), Some(90.0),
+    parameter(P(InitialAirspeed), 7, "initial_airspeed", Real, "m/s", Start::Real(100.0 * KNOT), Some(0.0), Some(90.0),
         "initial (trim) true airspeed"),
     parameter(P(InitialAltitude), 8, "initial_altitude", Real, "m", Start::Real(1600.2), Some(10.0), Some(6000.0),
         "initial altitude, also the height above ground for the wind shear"),

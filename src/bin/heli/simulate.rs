@@ -3,7 +3,7 @@
 
 use crate::options::{self, HasModel, Model, Opt, Parsed};
 use helielastic::simulation::Simulation;
-use helielastic::units::KNOT;
+use helielastic::vocabulary::units::KNOT;
 use helielastic::vocabulary::{Inputs, Outputs, Parameters};
 use std::io::Write;
 use std::path::{Path, PathBuf};

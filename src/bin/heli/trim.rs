@@ -3,7 +3,7 @@
 use crate::options::{self, HasModel, Model, Opt, Parsed};
 use helielastic::physics::helicopter::{ix, Helicopter};
 use helielastic::trim::{trim, trim_from, Trim, TrimCondition, TrimMethod};
-use helielastic::units::KNOT;
+use helielastic::vocabulary::units::KNOT;
 use std::io::Write;
 use std::path::PathBuf;
 
