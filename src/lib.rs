@@ -7,8 +7,8 @@
 //!
 //! ## Layers, from the bottom up
 //! No module imports from a layer above its own.
-//! * [`units`]: the conversions of the edges (knots), SI everywhere else.
-//! * [`vocabulary`]: errors, parameters, inputs, outputs and the FMU's variable table.
+//! * [`vocabulary`]: errors, parameters, inputs, outputs, the FMU's variable table, and the
+//!   units of the edges (knots; SI everywhere else).
 //! * [`integrate`]: the numerics (embedded Runge-Kutta pairs, Newmark-β), knowing nothing of
 //!   helicopters.
 //! * [`physics`]: the aircraft data and the helicopter `Ẋ = f(X, U, t)`.
@@ -16,14 +16,22 @@
 //! * [`linearize`]: the state-space model, the modes and the derivatives about a trim.
 //! * [`simulation`]: the time stepping of one helicopter (the entry point of the CLI and of the
 //!   FMU).
-//! * [`fmi`]: the FMI 2.0 Co-Simulation layer, the only place with `unsafe` code.
+//! * [`fmi`]: the FMI 2.0 Co-Simulation kit, generic over the model (this crate's FMU and the
+//!   companion FMUs of `companions/`); its C boundary (`fmi::boundary`, `fmi::ffi`) is the only
+//!   place of the crate with `unsafe` code.
+//! * [`fmu`]: the HeliElastic FMU, the kit's model for the simulation.
+
+// `unsafe` code only in the FMI kit's C boundary (`fmi::boundary`, `fmi::ffi`, and the symbols
+// its macro emits in `fmu::exports`), which allow it explicitly
+#![deny(unsafe_code)]
 
 pub mod integrate;
 pub mod linearize;
 pub mod physics;
 pub mod simulation;
 pub mod trim;
-pub mod units;
+
 pub mod vocabulary;
 
 pub mod fmi;
+pub mod fmu;

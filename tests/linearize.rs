@@ -10,10 +10,13 @@ use helielastic::physics::aircraft::Aircraft;
 use helielastic::physics::atmosphere::{isa, G0};
 use helielastic::physics::helicopter::Helicopter;
 use helielastic::trim::{trim, Trim, TrimCondition, TrimMethod};
+use helielastic::vocabulary::units::KNOT;
 use helielastic::vocabulary::Parameters;
 use std::f64::consts::PI;
 
 const ALT: f64 = 1600.2;
+/// 100 kt, the paper's collective-step speed.
+const KT100: f64 = 100.0 * KNOT;
 
 fn trimmed(elastic: bool, v: f64) -> (Helicopter, Trim) {
     let h =
@@ -29,7 +32,7 @@ fn derivative(h: &Helicopter, lin: &helielastic::linearize::Linearization, t: &T
 
 #[test]
 fn central_differences_converge_with_the_step() {
-    for (elastic, v) in [(true, 0.0), (true, 51.444), (false, 51.444)] {
+    for (elastic, v) in [(true, 0.0), (true, KT100), (false, KT100)] {
         let (h, t) = trimmed(elastic, v);
         let rows = step_study(&h, &t);
         for r in &rows {
@@ -83,7 +86,7 @@ fn forward_flight_has_a_dutch_roll() {
     // 1.5-2.5 rad/s for the Lynx, Puma and Bo105 at 100 kt); a band of 0.5-3 rad/s separates it
     // from the spiral and heave roots (real) and the body-flap modes (above 6 rad/s here)
     for elastic in [true, false] {
-        let (h, t) = trimmed(elastic, 51.444);
+        let (h, t) = trimmed(elastic, KT100);
         let m = modes(&linearize(&h, &t, STEP_FACTOR).a);
         let dutch: Vec<_> = m
             .iter()

@@ -116,7 +116,7 @@ fn fin_blockage_follows_genhels_schedule() {
     // J-GenHel GenHel.jl: BLKTR = (1 - BVTTR) (V/VBVTTR)^2 + BVTTR below VBVTTR = 30 kt, else
     // BVTTR1 = 1; BVTTR = 0.9; V from the body u and w
     let h = Helicopter::new(&Parameters::default(), &Aircraft::uh60a()).unwrap();
-    let kt = helielastic::units::KNOT;
+    let kt = helielastic::vocabulary::units::KNOT;
     let f = |u: f64, v: f64, w: f64| h.fin_blockage.factor(&nalgebra::Vector3::new(u, v, w));
     assert!((f(0.0, 0.0, 0.0) - 0.9).abs() < 1e-12);
     assert!((f(15.0 * kt, 0.0, 0.0) - 0.925).abs() < 1e-12);

@@ -57,3 +57,26 @@ fn a_time_limit_stops_the_trim_and_says_so() {
     assert!(e.reason.contains("time limit of 0.000000001 s"), "{}", e.reason);
     assert!(e.to_string().contains("time limit"));
 }
+
+/// A steep glide is no trim: at 50 m/s on a -30° path the aircraft sinks at 25 m/s, twice the
+/// UH-60A's autorotative rate of descent (about 10-13 m/s near 50 m/s, ~2,000-2,500 ft/min), so
+/// holding that path needs the rotor to extract more power than windmilling at full-down
+/// collective gives: the equations' solution puts the collective below full down. Both methods
+/// refuse it (not "converged"), naming the control and the position it would need; the same
+/// speed in level flight trims.
+#[test]
+fn an_equilibrium_outside_the_controls_travel_is_refused_naming_the_control() {
+    let h = Helicopter::new(&Parameters::default(), &Aircraft::uh60a()).unwrap();
+    let glide = TrimCondition { gamma: (-30.0f64).to_radians(), ..TrimCondition::level(50.0, ALT) };
+    for method in [TrimMethod::LevenbergMarquardt, TrimMethod::GradientDescent] {
+        let e = trim(&h, &glide, method).unwrap_err();
+        eprintln!("{method:?}: {e}");
+        assert_eq!(e.outside_travel.len(), 1, "{e}");
+        let (control, pct) = e.outside_travel[0];
+        assert_eq!(control, "collective");
+        assert!(pct < 0.0, "{e}");
+        assert!(e.to_string().contains("the collective at -"), "{e}");
+        let level = trim(&h, &TrimCondition::level(50.0, ALT), method).unwrap();
+        assert!(level.sticks.as_array().iter().all(|x| (0.0..=100.0).contains(x)));
+    }
+}

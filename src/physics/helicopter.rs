@@ -35,7 +35,7 @@ use crate::physics::controls::{blade_angles, BladeAngles, Sticks};
 use crate::physics::fuselage::{Airframe, AirframeLoads, RotorWash};
 use crate::physics::rotor::{PitchInput, Rotor, RotorKinematics, RotorLoads, RotorSpec};
 use crate::physics::tables::Table1;
-use crate::units::KNOT;
+use crate::vocabulary::units::KNOT;
 use crate::vocabulary::{ModelError, Parameters};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 

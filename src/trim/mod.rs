@@ -13,7 +13,9 @@
 //!   ([`gradient`]).
 //!
 //! Converged means all body accelerations below 1e-6 g and 1e-6 rad/s², and the periodic
-//! states steady (scaled rates below 1e-9), for both methods.
+//! states steady (scaled rates below 1e-9), for both methods. An equilibrium that needs a
+//! control outside its travel (0..100 %) is no trim: it is refused, naming the control and the
+//! position it would need.
 
 mod gradient;
 mod levenberg_marquardt;
@@ -83,10 +85,22 @@ pub struct TrimFailure {
     pub residual_linear: f64,
     pub residual_angular: f64,
     pub reason: String,
+    /// Not empty when the equations converged but need controls outside their travel: each
+    /// such control's name and the position it would need, % (outside 0..100).
+    pub outside_travel: Vec<(&'static str, f64)>,
 }
 
 impl std::fmt::Display for TrimFailure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if !self.outside_travel.is_empty() {
+            let needs: Vec<String> = self.outside_travel.iter().map(|(c, x)| format!("the {c} at {x:.1} %")).collect();
+            return write!(
+                f,
+                "no trim within the controls' travel (0..100 %): the equilibrium needs {}{}",
+                needs.join(" and "),
+                if self.reason.is_empty() { String::new() } else { format!(" ({})", self.reason) }
+            );
+        }
         write!(f, "no convergence after {} iterations ({}): largest residual {:.3e} m/s² and {:.3e} rad/s² (limits {:.1e} and 1e-6)",
             self.iterations, self.reason, self.residual_linear, self.residual_angular, 1e-6 * G0)
     }
@@ -157,7 +171,21 @@ fn converged(r: &[f64]) -> bool {
 /// A failure with the residuals where the method stopped.
 fn failure(iterations: usize, r: &[f64], reason: impl Into<String>) -> TrimFailure {
     let (l, a, _) = norms(r);
-    TrimFailure { iterations, residual_linear: l, residual_angular: a, reason: reason.into() }
+    TrimFailure {
+        iterations,
+        residual_linear: l,
+        residual_angular: a,
+        reason: reason.into(),
+        outside_travel: Vec::new(),
+    }
+}
+
+/// The names of the four controls, in the order of `Sticks::as_array`.
+pub const CONTROL_NAMES: [&str; 4] = ["collective", "lateral stick", "longitudinal stick", "pedal"];
+
+/// The controls of `sticks` (%) outside their travel 0..100 %, with their positions.
+fn outside_travel(sticks: &Sticks) -> Vec<(&'static str, f64)> {
+    CONTROL_NAMES.into_iter().zip(sticks.as_array()).filter(|&(_, x)| !(0.0..=100.0).contains(&x)).collect()
 }
 
 /// Initial guess: centred sticks, level attitude, momentum-theory inflow.
@@ -259,7 +287,8 @@ pub fn trim_with(
 ) -> Result<Trim, TrimFailure> {
     let t0 = Instant::now();
     let cold = trim_from_with(h, c, method, None, opts);
-    if cold.is_ok() || method != TrimMethod::LevenbergMarquardt || c.airspeed <= 10.0 {
+    let found_outside = matches!(&cold, Err(e) if !e.outside_travel.is_empty());
+    if cold.is_ok() || found_outside || method != TrimMethod::LevenbergMarquardt || c.airspeed <= 10.0 {
         return cold;
     }
     let (mut iterations, mut evaluations) = (0, 0);
@@ -269,7 +298,10 @@ pub fn trim_with(
         let v = (k as f64 * 10.0).min(c.airspeed);
         let ck = TrimCondition { airspeed: v, ..*c };
         let t = trim_from_with(h, &ck, method, prev.as_ref(), opts).map_err(|e| TrimFailure {
-            reason: format!("continuation in airspeed stopped at {v} m/s: {}", e.reason),
+            reason: match e.reason.as_str() {
+                "" => format!("continuation in airspeed stopped at {v} m/s"),
+                r => format!("continuation in airspeed stopped at {v} m/s: {r}"),
+            },
             ..e
         })?;
         iterations += t.iterations;
@@ -330,6 +362,10 @@ pub fn trim_from_with(
     residuals(h, c, &u[0..6], &u[6..16], &mut r);
     let (l, a, _) = norms(&r);
     let sticks = Sticks::from_array([u[0] * 100.0, u[1] * 100.0, u[2] * 100.0, u[3] * 100.0]);
+    let outside = outside_travel(&sticks);
+    if !outside.is_empty() {
+        return Err(TrimFailure { outside_travel: outside, ..failure(iterations, &r, "") });
+    }
     Ok(Trim {
         sticks,
         state: build_state(c, u[4], u[5], &u[6..16]),

@@ -8,7 +8,7 @@ use helielastic::linearize::{
 };
 use helielastic::physics::helicopter::Helicopter;
 use helielastic::trim::{trim_from_with, trim_with, Trim, TrimCondition, TrimMethod, TrimOptions};
-use helielastic::units::KNOT;
+use helielastic::vocabulary::units::KNOT;
 use std::path::{Path, PathBuf};
 
 pub const SUMMARY: &str = "linear model (A, B), modes and derivatives at trims over airspeed, CSV and a root locus";
@@ -151,6 +151,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
     let mut trim_csv = format!("{TRIM_HEADER}\n");
     let topts = TrimOptions { max_seconds: None, progress: true };
     let mut prev: Option<Trim> = None;
+    let mut left_out = Vec::new();
     for v in list {
         let cond = TrimCondition::level(v, params.initial_altitude);
         let method = TrimMethod::LevenbergMarquardt;
@@ -158,8 +159,17 @@ pub fn run(args: &[String]) -> Result<(), String> {
             Some(p) => trim_from_with(&heli, &cond, method, Some(p), &topts)
                 .or_else(|_| trim_with(&heli, &cond, method, &topts)),
             None => trim_with(&heli, &cond, method, &topts),
-        }
-        .map_err(|e| format!("trim at {v} m/s: {e}"))?;
+        };
+        let t = match t {
+            Ok(t) => t,
+            // no equilibrium within the controls' travel: said for this speed, the sweep goes on
+            Err(e) if !e.outside_travel.is_empty() => {
+                eprintln!("heli: trim at {v} m/s: {e} (no linear model at this speed)");
+                left_out.push(v);
+                continue;
+            }
+            Err(e) => return Err(format!("trim at {v} m/s: {e}")),
+        };
         trim_csv += &format!("{}\n", trim_row(&heli, v, &t));
         let lin = linearize(&heli, &t, STEP_FACTOR);
         let name = label(v / unit);
@@ -199,7 +209,11 @@ pub fn run(args: &[String]) -> Result<(), String> {
         crate::simulate::python_script("scripts/plot_modes.py", &[dir.as_os_str()]);
     }
     println!("{}", dir.display());
-    Ok(())
+    if left_out.is_empty() {
+        Ok(())
+    } else {
+        Err(format!("no trim within the controls' travel at {left_out:?} m/s (left out of the files)"))
+    }
 }
 
 #[cfg(test)]
