@@ -199,6 +199,16 @@ def section_modes(w, p):
               f"most {max(float(r['a_column_change']) for r in fine):.1e} of their largest entry, the derivatives by "
               f"{max(float(r['derivative_change']) for r in fine):.1e} of the largest of their kind, the eigenvalues by "
               f"{max(float(r['eigenvalue_change']) for r in fine):.1e} 1/s (worst over the speeds).\n")
+            rough = [r for r in fine if float(r["eigenvalue_change"]) > 1e-2 or float(r["derivative_change"]) > 1e-2]
+            if rough:
+                w(f"**Not converged in the step** ({label}): at "
+                  + ", ".join(f"{float(r['speed_m_s']) / S.KNOT:.0f} kt (eigenvalues {float(r['eigenvalue_change']):.1e} 1/s, "
+                              f"derivatives {float(r['derivative_change']):.1e})" for r in rough)
+                  + " the linear model still changes by more than 1 % between the two smallest steps: f(x, u) is not "
+                  "smooth there at the scale of the steps, and the modes and derivatives at those speeds carry that "
+                  "uncertainty. The cause is not yet pinned down (linear interpolation of the airfoil tables in angle of "
+                  "attack and Mach, kinks that a blade station crosses inside the step, is the likely one); an error, "
+                  "not physics, until shown otherwise.\n")
     if mo.get("rigid") and mo.get("elastic"):
         dv_e, dv_r = mo["elastic"]["deriv"], mo["rigid"]["deriv"]
         k100 = np.argmin(np.abs(dv_e["speed_m_s"] - 100 * S.KNOT))
@@ -248,6 +258,12 @@ def section_freq(w, p):
     rows = [[lab] + [f1(sp[(v, k)][0], 3 if k.endswith("deg") else 0) for v in S.FREQ_SPEEDS]
             + [f1(100 * sp[(70.0, k)][0] / sp[(70.0, k)][1], 1)] for k, lab in keys]
     w(md_table(["quantity", "spread 36 km/h", "spread 180 km/h", "spread 252 km/h", "spread 252 km/h, % of |mean|"], rows))
+    missing = [(fw, v) for fw in S.FREQS for v in S.FREQ_SPEEDS if not np.isfinite(at(b["data"][fw], "collective_pct", v))]
+    if missing:
+        w("**Not trimmed** (left out of the spreads, which are then over the other frequencies): "
+          + ", ".join(f"ω = {fw:g} rad/s at {v:g} m/s" for fw, v in missing)
+          + ". Levenberg-Marquardt stops at its iteration limit just above the tolerance (the CLI's message is in "
+          "the studies' log); this is a failure of the trim, not a finding about the blade.\n")
     ratios = []
     for k, _ in keys:
         lo = max(sp[(10.0, k)][0], sp[(50.0, k)][0])

@@ -56,7 +56,9 @@ fn opts() -> Vec<Opt<Settings>> {
 }
 
 const OUTPUT_HELP: &str = "\
-At each airspeed, from the Levenberg-Marquardt trim (each speed starting from the last):
+At each airspeed, from the Levenberg-Marquardt trim (each speed starting from the last; a speed
+whose equilibrium needs a control outside its 0..100 % travel is reported on stderr, naming the
+control and its position, and left out of the files; exit status 1 at the end):
   DIR/A_<speed>.csv, DIR/B_<speed>.csv  A = df/dx (28 x 28) and B = df/du (28 x 4) of
       dx/dt = f(x, u) by central differences (steps 0.01 of a unit per state: 1 m/s, 1 deg/s,
       1 deg, 0.01 of inflow, 1 deg of flap, Omega x 1 deg of flap rate, 1 m; 0.01 % of stick).
