@@ -262,8 +262,8 @@ def section_freq(w, p):
     if missing:
         w("**Not trimmed** (left out of the spreads, which are then over the other frequencies): "
           + ", ".join(f"ω = {fw:g} rad/s at {v:g} m/s" for fw, v in missing)
-          + ". Levenberg-Marquardt stops at its iteration limit just above the tolerance (the CLI's message is in "
-          "the studies' log); this is a failure of the trim, not a finding about the blade.\n")
+          + ". Levenberg-Marquardt stops at its iteration limit just above the tolerance (scripts/studies prints "
+          "the CLI's message); this is a failure of the trim, not a finding about the blade.\n")
     ratios = []
     for k, _ in keys:
         lo = max(sp[(10.0, k)][0], sp[(50.0, k)][0])

@@ -2,12 +2,12 @@
 //! quasi-static derivatives (docs/model.md §10; the library's `helielastic::linearize`).
 
 use crate::options::{self, HasModel, Model, Opt, Parsed};
-use crate::trim::{speeds, trim_row, TRIM_HEADER};
+use crate::trim::{speeds, trim_in_sweep, trim_row, TRIM_HEADER};
 use helielastic::linearize::{
     derivative_names, linearize, modes, quasi_static_derivatives, step_study, INPUT_NAMES, STATE_NAMES, STEP_FACTOR,
 };
 use helielastic::physics::helicopter::Helicopter;
-use helielastic::trim::{trim_from_with, trim_with, Trim, TrimCondition, TrimMethod, TrimOptions};
+use helielastic::trim::{Trim, TrimCondition, TrimMethod, TrimOptions};
 use helielastic::vocabulary::units::KNOT;
 use std::path::{Path, PathBuf};
 
@@ -157,12 +157,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
     for v in list {
         let cond = TrimCondition::level(v, params.initial_altitude);
         let method = TrimMethod::LevenbergMarquardt;
-        let t = match prev.as_ref() {
-            Some(p) => trim_from_with(&heli, &cond, method, Some(p), &topts)
-                .or_else(|_| trim_with(&heli, &cond, method, &topts)),
-            None => trim_with(&heli, &cond, method, &topts),
-        };
-        let t = match t {
+        let t = match trim_in_sweep(&heli, &cond, method, prev.as_ref(), &topts) {
             Ok(t) => t,
             // no equilibrium within the controls' travel: said for this speed, the sweep goes on
             Err(e) if !e.outside_travel.is_empty() => {

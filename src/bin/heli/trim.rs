@@ -2,7 +2,7 @@
 
 use crate::options::{self, HasModel, Model, Opt, Parsed};
 use helielastic::physics::helicopter::{ix, Helicopter};
-use helielastic::trim::{trim_from_with, trim_with, Trim, TrimCondition, TrimMethod, TrimOptions};
+use helielastic::trim::{trim_from_with, trim_with, Trim, TrimCondition, TrimFailure, TrimMethod, TrimOptions};
 use helielastic::vocabulary::units::KNOT;
 use std::io::Write;
 use std::path::PathBuf;
@@ -139,11 +139,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
     let topts = TrimOptions { max_seconds: s.max_seconds, progress: true };
     for v in list {
         let cond = TrimCondition::level(v, params.initial_altitude);
-        let t = match prev.as_ref() {
-            Some(p) => trim_from_with(&heli, &cond, s.method, Some(p), &topts)
-                .or_else(|_| trim_with(&heli, &cond, s.method, &topts)),
-            None => trim_with(&heli, &cond, s.method, &topts),
-        };
+        let t = trim_in_sweep(&heli, &cond, s.method, prev.as_ref(), &topts);
         match t {
             Ok(t) => {
                 writeln!(out, "{}", trim_row(&heli, v, &t)).map_err(|e| e.to_string())?;
@@ -162,6 +158,21 @@ pub fn run(args: &[String]) -> Result<(), String> {
         Ok(())
     } else {
         Err(format!("no trim at {failed:?} m/s (rows left out)"))
+    }
+}
+
+/// One trim of a sweep: from the previous speed's trim if there is one, else (or if that fails)
+/// from the cold start.
+pub fn trim_in_sweep(
+    heli: &Helicopter,
+    cond: &TrimCondition,
+    method: TrimMethod,
+    prev: Option<&Trim>,
+    topts: &TrimOptions,
+) -> Result<Trim, TrimFailure> {
+    match prev {
+        Some(p) => trim_from_with(heli, cond, method, Some(p), topts).or_else(|_| trim_with(heli, cond, method, topts)),
+        None => trim_with(heli, cond, method, topts),
     }
 }
 
