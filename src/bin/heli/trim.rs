@@ -2,7 +2,7 @@
 
 use crate::options::{self, HasModel, Model, Opt, Parsed};
 use helielastic::physics::helicopter::{ix, Helicopter};
-use helielastic::trim::{trim, trim_from, Trim, TrimCondition, TrimMethod};
+use helielastic::trim::{trim_from_with, trim_with, Trim, TrimCondition, TrimFailure, TrimMethod, TrimOptions};
 use helielastic::vocabulary::units::KNOT;
 use std::io::Write;
 use std::path::PathBuf;
@@ -14,6 +14,7 @@ struct Settings {
     speed: String,
     knots: bool,
     method: TrimMethod,
+    max_seconds: Option<f64>,
     keep_going: bool,
     out: Option<PathBuf>,
 }
@@ -44,10 +45,24 @@ fn opts() -> Vec<Opt<Settings>> {
              the six fuselage equations)",
             |s: &mut Settings, v| {
                 s.method = match v {
-                    "levenberg-marquardt" | "lm" | "newton" => TrimMethod::Newton,
-                    "gradient" => TrimMethod::Gradient,
+                    "levenberg-marquardt" | "lm" | "newton" => TrimMethod::LevenbergMarquardt,
+                    "gradient" => TrimMethod::GradientDescent,
                     o => return Err(format!("`{o}`: use levenberg-marquardt or gradient")),
                 };
+                Ok(())
+            },
+        ),
+        Opt::value(
+            "--max-seconds",
+            "S",
+            "give up a trim after S seconds of wall time (per speed; default: no limit). A trim that \
+             runs longer than a second reports its iteration and residual on stderr every second",
+            |s: &mut Settings, v| {
+                let x: f64 = v.parse().map_err(|_| format!("`{v}` is not a number"))?;
+                if !(x > 0.0) {
+                    return Err(format!("`{v}`: must be positive"));
+                }
+                s.max_seconds = Some(x);
                 Ok(())
             },
         ),
@@ -66,7 +81,8 @@ fn opts() -> Vec<Opt<Settings>> {
         Opt::switch(
             "--keep-going",
             "in a sweep, report a speed that does not trim on stderr, leave its row out and go on (exit \
-             status 1 at the end)",
+             status 1 at the end). A speed whose equilibrium needs a control outside its 0..100 % travel \
+             is always reported so (naming the control and the position) and the sweep goes on",
             |s: &mut Settings| s.keep_going = true,
         ),
     ]
@@ -93,7 +109,8 @@ pub fn run(args: &[String]) -> Result<(), String> {
         model: Model::default(),
         speed: "0:70:5".to_string(),
         knots: false,
-        method: TrimMethod::Newton,
+        method: TrimMethod::LevenbergMarquardt,
+        max_seconds: None,
         keep_going: false,
         out: None,
     };
@@ -119,23 +136,22 @@ pub fn run(args: &[String]) -> Result<(), String> {
     writeln!(out, "{}", TRIM_HEADER).map_err(|e| e.to_string())?;
     let mut prev: Option<Trim> = None;
     let mut failed = Vec::new();
+    let topts = TrimOptions { max_seconds: s.max_seconds, progress: true };
     for v in list {
         let cond = TrimCondition::level(v, params.initial_altitude);
-        let t = match prev.as_ref() {
-            Some(p) => trim_from(&heli, &cond, s.method, Some(p)).or_else(|_| trim(&heli, &cond, s.method)),
-            None => trim(&heli, &cond, s.method),
-        }
-        .map_err(|e| format!("trim at {v} m/s: {e}"));
+        let t = trim_in_sweep(&heli, &cond, s.method, prev.as_ref(), &topts);
         match t {
             Ok(t) => {
                 writeln!(out, "{}", trim_row(&heli, v, &t)).map_err(|e| e.to_string())?;
                 prev = Some(t);
             }
-            Err(e) if s.keep_going => {
-                eprintln!("heli: {e}");
+            // no equilibrium within the controls' travel is an answer about the aircraft, not a
+            // failure of the method: said for this speed, and the sweep goes on
+            Err(e) if s.keep_going || !e.outside_travel.is_empty() => {
+                eprintln!("heli: trim at {v} m/s: {e}");
                 failed.push(v);
             }
-            Err(e) => return Err(e),
+            Err(e) => return Err(format!("trim at {v} m/s: {e}")),
         }
     }
     if failed.is_empty() {
@@ -145,8 +161,23 @@ pub fn run(args: &[String]) -> Result<(), String> {
     }
 }
 
+/// One trim of a sweep: from the previous speed's trim if there is one, else (or if that fails)
+/// from the cold start.
+pub fn trim_in_sweep(
+    heli: &Helicopter,
+    cond: &TrimCondition,
+    method: TrimMethod,
+    prev: Option<&Trim>,
+    topts: &TrimOptions,
+) -> Result<Trim, TrimFailure> {
+    match prev {
+        Some(p) => trim_from_with(heli, cond, method, Some(p), topts).or_else(|_| trim_with(heli, cond, method, topts)),
+        None => trim_with(heli, cond, method, topts),
+    }
+}
+
 /// The airspeeds (m/s) of `--speed A`, `A:B` or `A:B:STEP`, given in knots if `knots`.
-fn speeds(spec: &str, knots: bool) -> Result<Vec<f64>, String> {
+pub fn speeds(spec: &str, knots: bool) -> Result<Vec<f64>, String> {
     let parts: Vec<f64> = spec
         .split(':')
         .map(|s| s.parse::<f64>().map_err(|_| format!("--speed: `{s}` is not a number")))
