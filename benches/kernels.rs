@@ -7,7 +7,9 @@
 //! * `fmi2DoStep_0.01s/integrator_0|1|2`: one communication step of 0.01 s through the C ABI
 //!   (fmi2Instantiate → fmi2SetupExperiment → fmi2EnterInitializationMode →
 //!   fmi2ExitInitializationMode, then fmi2DoStep timed, a fresh instance every 10 s of flight);
-//! * `trim_newton_100kt`: `trim::trim` with the default method (Newton / Levenberg-Marquardt).
+//! * `trim_newton_100kt`: `trim::trim` with the default method (Newton / Levenberg-Marquardt);
+//! * `elastic_mode_46.39`: `blade::elastic_mode`, the FE flap mode of the UH-60A blade scaled to
+//!   46.39 rad/s (the root search on the stiffness scale), run once when a model is built.
 //!
 //! `scripts/bench` runs them with short warm-up and measurement times.
 
@@ -66,5 +68,13 @@ fn trim_newton(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, rotor_and_eval, do_step, trim_newton);
+fn elastic_mode(c: &mut Criterion) {
+    use helielastic::physics::{aircraft::Aircraft, blade, helicopter::blade_structure};
+    let s = blade_structure(&Aircraft::uh60a());
+    c.bench_function("elastic_mode_46.39", |b| {
+        b.iter(|| black_box(blade::elastic_mode(black_box(&s), 26.83, 46.39, blade::DEFAULT_ELEMENTS).expect("mode")))
+    });
+}
+
+criterion_group!(benches, rotor_and_eval, do_step, trim_newton, elastic_mode);
 criterion_main!(benches);

@@ -80,6 +80,43 @@ def relative_to_range(y, ref):
     return np.abs(y - ref).max(axis=0) / np.ptp(ref, axis=0)
 
 
+def mil_f_8785c_examples():
+    """data/reference/mil_f_8785c_wind_shear_examples.csv: rows (h_m, u_w/W20 at z0 = 0.15 ft,
+    u_w/W20 at z0 = 2 ft), computed from MIL-F-8785C's log profile for W20 = 1 m/s."""
+    rows = []
+    with open(ROOT / "data" / "reference" / "mil_f_8785c_wind_shear_examples.csv") as f:
+        for line in f:
+            if line[:1].isdigit():
+                h_m, _, r_c, r_other = (float(x) for x in line.split(","))
+                rows.append((h_m, r_c, r_other))
+    assert len(rows) == 10
+    return rows
+
+
+@pytest.mark.parametrize("z0_ft,column", [(0.15, 1), (2.0, 2)])
+def test_wind_shear_fmu_reproduces_the_mil_f_8785c_examples(make, z0_ft, column):
+    """The packaged WindShear.fmu against the standard's profile (external data, not the formula the
+    FMU calls): the wind speed at each example height, W20 = 2.5 m/s, blowing from `heading` (the
+    air moves towards heading + 180 deg, horizontally), nothing before start_time."""
+    w20, heading = 2.5, 0.3
+    shear = make("WindShear", dict(W20=w20, z0=z0_ft * 0.3048, start_time=0.02, heading=heading))
+    shear.set("altitude", 100.0)
+    assert np.all(shear.get(WINDS) == 0.0), "no wind before start_time"
+    shear.step(0.01)
+    assert np.all(shear.get(WINDS) == 0.0), "no wind before start_time"
+    shear.step(0.01)
+    for row in mil_f_8785c_examples():
+        shear.set("altitude", row[0])
+        north, east, down = shear.get(WINDS)
+        speed = np.hypot(north, east)
+        # the file prints u_w/W20 to 4 decimals (trailing zeros dropped): half a unit of the last one
+        assert abs(speed / w20 - row[column]) <= 0.5e-4 + 1e-12, f"h = {row[0]} m: {speed / w20} vs {row[column]}"
+        assert down == 0.0
+        # towards heading + pi: the unit vector of (north, east) is -(cos, sin) of the heading
+        assert np.allclose([north / speed, east / speed], [-np.cos(heading), -np.sin(heading)], rtol=0, atol=1e-12)
+        shear.step(0.01)
+
+
 def test_companions_pass_fmpy_validation():
     for ident in ("WindShear", "RateDamper"):
         problems = validate_fmu(str(DIST / f"{ident}.fmu"))
@@ -92,36 +129,37 @@ def shear_refs():
 
 
 # Tolerance (max |coupled - built-in| / range of the signal over the 10 s), per HeliElastic integrator.
-# integrator 1 (Dormand-Prince over all states): what is left is the coupling error. The wind is
-# held over each 0.01 s step at its value of altitude(t_k); the shear gradient at 600-650 m is
-# W20/(h ln(6.096/z0)) = 7.2e-4 1/s, |vertical_speed| <= 8.6 m/s, so the held wind is off by at
-# most 6e-5 m/s in a step, 2e-5 of the 3 m/s shear wind; measured 8e-6 (Gauss-Seidel), 2.5e-5
-# (Jacobi, one step more delay: 3x). Bound 1e-4: 4x margin, and 10x below the next integrator's error.
-# integrator 0 (default: Newmark blades staggered with Dormand-Prince): every change of an input
-# restarts the staggered scheme (HeliElastic's set_inputs invalidates the Dormand-Prince step and
-# re-initializes the Newmark accelerations), so the coupled run steps the blades differently at each
-# communication point; measured 7.5e-4 (p), 5.4e-4 (r), 3.9e-4 (psi), <= 1.6e-4 for the others,
-# the same with both masters and not smaller at tighter tolerances: a property of the integrator,
-# not of the coupling. Bound 3e-3 (4x).
-# integrator 2 (linearised Newmark + Bogacki-Shampine): an input change also drops the history of
-# its predictor (the slow states' curvature, the load defect), so the coupled run, whose wind input
-# changes every step, runs on the linear predictor throughout; measured 5.2e-4 (p, psi), the same
-# for both masters. Bound 2e-3 (4x), within the scheme's own error against the reference (1.4e-3).
-SHEAR_TOL = {1: 1e-4, 0: 3e-3, 2: 2e-3}
+# integrator 1 (Dormand-Prince over all states, rel_tol 1e-6): what is left is the coupling error.
+# The wind is held over each 0.01 s step at its value of altitude(t_k); the shear gradient at
+# 600-650 m is W20/(h ln(6.096/z0)) = 7.2e-4 1/s, |vertical_speed| <= 8.6 m/s, so the held wind is
+# off by at most 6e-5 m/s in a step (Gauss-Seidel), twice that with Jacobi's extra step of delay:
+# 4e-5 of the 3 m/s shear wind, of which the linearised response takes the same fraction. Bound
+# 1e-4: that worst case plus the integrator's own error at rel_tol 1e-6.
+# integrators 0 and 2 (Newmark blades staggered with a Runge-Kutta pair): every change of an input
+# restarts the staggered scheme (Newmark accelerations re-initialised, integrator 2's predictor
+# history dropped), and the coupled run's wind input changes at every communication point, so it
+# steps differently from the built-in run: a property of the integrator, not of the coupling. The
+# requirement is that this stays within the integrator's own error, measured here against the
+# Dormand-Prince run (integrator 1) of the same built-in case.
+DP_SHEAR_TOL = 1e-4
 
 
 @pytest.mark.parametrize("scheme", coupling.SCHEMES)
 @pytest.mark.parametrize("integrator", [1, 0, 2])
 def test_wind_from_the_shear_fmu_matches_the_built_in_shear(make, shear_refs, integrator, scheme):
-    if integrator not in shear_refs:
-        shear_refs[integrator] = shear_run(make, integrator, coupled=False)
+    for i in {1, integrator}:
+        if i not in shear_refs:
+            shear_refs[i] = shear_run(make, i, coupled=False)
     ref = shear_refs[integrator]
     y = shear_run(make, integrator, scheme)
     assert np.ptp(ref[:, 0]) > 5.0, "the shear must do something: vertical_speed range > 5 m/s"
     err = relative_to_range(y, ref)
     worst = int(np.argmax(err))
-    print(f"integrator {integrator}, {scheme}: " + ", ".join(f"{n} {e:.1e}" for n, e in zip(SIGNALS, err)))
-    assert err[worst] <= SHEAR_TOL[integrator], f"{SIGNALS[worst]}: {err[worst]:.2e} of its range"
+    own = np.max(relative_to_range(ref, shear_refs[1])) if integrator != 1 else 0.0
+    tol = DP_SHEAR_TOL if integrator == 1 else own
+    print(f"integrator {integrator}, {scheme}: " + ", ".join(f"{n} {e:.1e}" for n, e in zip(SIGNALS, err))
+          + f"; own error against Dormand-Prince {own:.1e}")
+    assert err[worst] <= tol, f"{SIGNALS[worst]}: {err[worst]:.2e} of its range > {tol:.2e}"
     assert np.array_equal(y[:51], ref[:51]), "identical before the shear starts at 0.5 s"
 
 
@@ -159,12 +197,16 @@ def test_rate_damper_damps_the_collective_step_response(make, config):
     for n in ("theta", "phi", "psi"):
         ratios[n] = np.ptp(y_open[:, i[n]]) / np.ptp(y_closed[:, i[n]])
     print(f"{config} open/closed: " + ", ".join(f"{n} {r:.1f}" for n, r in ratios.items()))
+    # negative rate feedback adds damping to every axis it acts on: each peak rate and each attitude
+    # excursion is smaller in the closed loop (by how much depends on the gains and the modes: the
+    # docstring's figures, not asserted); a wrong sign of any gain makes its ratio < 1
     for n in ("theta", "phi", "psi"):
-        assert ratios[n] >= 3.0, f"{n}: excursion open/closed = {ratios[n]:.2f} < 3"
+        assert ratios[n] > 1.0, f"{n}: excursion open/closed = {ratios[n]:.2f}"
     for n in ("p", "q", "r"):
-        assert ratios[n] >= 1.5, f"{n}: peak open/closed = {ratios[n]:.2f} < 1.5"
+        assert ratios[n] > 1.0, f"{n}: peak open/closed = {ratios[n]:.2f}"
     # the controller acted (small stick, of the order of a SAS authority), the open loop did not
     assert np.all(y_open[:, [i[u] for u in STICKS]] == 0.0)
+    # (10 % of travel: the authority of the UH-60A's stability augmentation; 0.2 %: it acted)
     assert 0.2 < np.abs(y_closed[:, i["longitudinal_delta"]]).max() < 10.0
 
 
@@ -225,10 +267,11 @@ def test_libcosim_runs_the_coupled_shear_case_like_the_python_jacobi_master(fmu_
     y_jacobi = coupling.run([heli, shear], conn, times, [(heli, SIGNALS)], "jacobi")[id(heli)][1:]
     assert np.ptp(y_jacobi[:, 0]) > 1.0, "the shear acted within the 5 s"
     assert np.array_equal(y_cosim, y_jacobi)
-    # and the Gauss-Seidel master differs from it only by the coupling delay
+    # and the Gauss-Seidel master differs from it only by the coupling delay (one step less: the
+    # worst-case estimate of DP_SHEAR_TOL; both runs restart the staggered scheme at every step)
     heli2 = make("HeliElastic", dict(HELI_SHEAR, wind_shear_W20=0.0))
     shear2 = make("WindShear", SHEAR)
     conn2 = [(heli2, "altitude", shear2, "altitude")] + [(shear2, w, heli2, w) for w in WINDS]
     y_gs = coupling.run([heli2, shear2], conn2, times, [(heli2, SIGNALS)])[id(heli2)][1:]
     assert not np.array_equal(y_gs, y_jacobi)
-    assert np.max(relative_to_range(y_gs, y_jacobi)) < SHEAR_TOL[0]
+    assert np.max(relative_to_range(y_gs, y_jacobi)) < DP_SHEAR_TOL

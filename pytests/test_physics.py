@@ -72,14 +72,19 @@ def test_trim_starts_at_the_requested_flight_condition(trim_run):
 
 
 def test_trim_is_steady_without_inputs(trim_run):
+    # The bounds of tests/dynamics.rs `trim_holds_with_zero_inputs`, over t = 1 s: a residual
+    # acceleration a = 1e-5 g and alpha = 1e-5 rad/s^2 (ten times the trim's tolerances), times 10 for
+    # the growth of the unstable modes and the integration error: velocities < 10 a t, rates
+    # < 10 alpha t, angles and altitude < 10 (a or alpha) t^2 / 2.
     r = trim_run
-    assert r["time"][-1] == pytest.approx(1.0)
-    assert np.max(np.abs(r["vertical_speed"])) < 0.05
+    t, a, alpha, grow = 1.0, 1e-5 * G, 1e-5, 10.0
+    assert r["time"][-1] == pytest.approx(t)
+    assert np.max(np.abs(r["vertical_speed"])) < grow * a * t
     for rate in ("p", "q", "r"):
-        assert np.max(np.abs(r[rate])) < 1e-3, rate
-    assert np.ptp(r["airspeed"]) < 0.05
-    assert np.ptp(r["phi"]) < 2e-3 and np.ptp(r["theta"]) < 2e-3
-    assert abs(r["altitude"][-1] - 1600.2) < 0.05
+        assert np.max(np.abs(r[rate])) < grow * alpha * t, rate
+    assert np.ptp(r["airspeed"]) < grow * a * t
+    assert np.ptp(r["phi"]) < grow * alpha * t * t / 2 and np.ptp(r["theta"]) < grow * alpha * t * t / 2
+    assert abs(r["altitude"][-1] - 1600.2) < grow * a * t * t / 2
     assert np.ptp(r["collective_pct"]) == 0.0
 
 
@@ -91,14 +96,20 @@ def test_collective_step_makes_the_helicopter_climb(step_run, trim_run):
     # the input reaches the controls: +5 % of travel, and a higher main-rotor collective pitch
     assert np.ptp(r["collective_pct"][before]) == 0.0
     assert r["collective_pct"][-1] - r["collective_pct"][0] == pytest.approx(5.0, abs=1e-9)
-    assert r["theta0_main"][-1] > r["theta0_main"][0] + np.radians(0.2)
+    # GenHel's collective rigging, 1.564 deg/in over 10 in of travel (uh60a_model_parameters.csv):
+    # +5 % = 0.5 in = 0.782 deg of main-rotor collective pitch (the table's 4 digits: +-0.0005 deg/in)
+    assert np.degrees(r["theta0_main"][-1] - r["theta0_main"][0]) == pytest.approx(0.5 * 1.564, abs=0.5 * 0.0005 + 1e-9)
     # before the step: trimmed, level
     assert np.max(np.abs(r["vertical_speed"][before])) < 0.05
-    # thrust rises right after the step (mean over the first 0.5 s after it)
+    # thrust rises right after the step (mean over the first 0.5 s after it): blade-element momentum
+    # theory at mu = 0.23 gives dCT/dtheta0 = (sigma a/2)(1/3 + mu^2/2)/(1 + sigma a/(8 mu)) = 0.068 /rad,
+    # +14 % for +0.78 deg; the climb it starts (heave damping, time constant 1/|Zw| ~ 3 s) takes back
+    # less than a fifth of that in 0.5 s, so the mean is well above +2 %
     t_trim = r["thrust"][0]
     win = after & (t <= 1.0 + 1e-9)
     assert np.mean(r["thrust"][win]) > 1.02 * t_trim
-    # climb within 1-1.5 s of the step
+    # climb within 1-1.5 s of the step (the trim holds vertical speed to 1e-3 m/s, above: 0.1 m/s
+    # is the step's doing)
     assert r["vertical_speed"][-1] > 0.2
     i15 = np.searchsorted(t, 1.5 - 1e-9)
     assert r["vertical_speed"][i15] > 0.1

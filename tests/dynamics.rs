@@ -98,56 +98,30 @@ fn staggered_agrees_with_dormand_prince_and_converges(staggered: IntegratorKind)
 
 #[test]
 fn communication_step_does_not_change_the_trajectory() {
-    let step = Inputs { collective_delta: 5.0, ..Inputs::default() };
-    // The staggered scheme carries a coupling (splitting) error that scales with its
-    // Runge-Kutta step and that the error control does not see (the Newmark step is not
-    // error-controlled). With the earlier scheme (frozen-state predictor, Dormand-Prince) it
-    // changed with the communication step by ≈ 2e-3 of the range at the default rel_tol 1e-6;
-    // with the second-order coupling and the Bogacki-Shampine steps it is < 1e-4 (7e-5 at the
-    // default Newmark step 5 ms, 4e-5 at 0.9 ms; 1.3e-4 at 10 ms, which is why 5 ms stays the
-    // default) and 2e-7 at rel_tol 1e-9. Asserted: DP, the staggered scheme at rel_tol 1e-9 and,
-    // in the next test, at the default tolerances.
+    // The integrators land exactly on each communication point and (the staggered scheme) keep
+    // their step proposal across them, so a different communication step leaves only the error
+    // control's different step sequences: of the order of rel_tol times the growth of the
+    // response (unstable modes with real parts ≲ 1 /s: e³ ≈ 20 over 3 s) and the number of steps
+    // (≈ 10³): bound 1e-4 of each signal's range at rel_tol 1e-6. The staggered scheme's coupling
+    // (splitting) error scales with its Runge-Kutta step, which the error control does not see
+    // (the Newmark step is not error-controlled): checked at rel_tol 1e-9, at a fine Newmark step
+    // (0.9 ms) and, in the next test, at the default tolerances.
     let cases = [
-        ("Dormand-Prince", base(IntegratorKind::DormandPrince), true),
+        ("Dormand-Prince", base(IntegratorKind::DormandPrince)),
         (
             "staggered, default Newmark 5 ms, rel_tol 1e-9",
             Parameters { rel_tol: 1e-9, abs_tol: 1e-11, ..base(IntegratorKind::NewmarkDormandPrince) },
-            true,
         ),
         (
             "staggered, Newmark 0.9 ms",
             Parameters { newmark_max_step: 0.0009, ..base(IntegratorKind::NewmarkDormandPrince) },
-            false,
         ),
-        ("staggered, default Newmark 5 ms", base(IntegratorKind::NewmarkDormandPrince), false),
     ];
     let mut failures = Vec::new();
-    for (integ, p, check) in cases {
-        let runs: Vec<_> = [0.001, 0.01, 0.05].iter().map(|&h| run(p.clone(), h, 3.0, 0.0, step)).collect();
-        let reference = &runs[1];
-        let mut worst_rel = 0.0f64;
-        for (k, hcomm) in [(0usize, 0.001), (2, 0.05)] {
-            for t in [1.0, 2.0, 3.0] {
-                let at = |r: &[(f64, helielastic::vocabulary::Outputs)]| {
-                    r.iter().find(|x| (x.0 - t).abs() < 1e-9).unwrap().1
-                };
-                let (a, b) = (at(&runs[k]), at(reference));
-                for s in ["u", "v", "w", "p", "q", "r", "phi", "theta", "psi", "altitude", "vertical_speed"] {
-                    let d = (signal(&a, s) - signal(&b, s)).abs() / range(reference, s).max(1e-12);
-                    worst_rel = worst_rel.max(d);
-                    if d > 1e-4 && check {
-                        eprintln!("{integ} comm {hcomm} at {t} s: {s} differs by {d:.3e} of its range");
-                    }
-                }
-            }
-        }
+    for (integ, p) in cases {
+        let worst_rel =
+            comm_step_spread(p, &["u", "v", "w", "p", "q", "r", "phi", "theta", "psi", "altitude", "vertical_speed"]);
         eprintln!("{integ}: worst difference vs comm step 0.01 at t = 1, 2, 3 s: {worst_rel:.3e} of the signal ranges");
-        if !check {
-            continue;
-        }
-        // 1e-4 of the range: the integrators land exactly on each communication point and (the
-        // staggered scheme) keep their step proposal across them, so only the error control's
-        // different step sequences remain, of the order of rel_tol 1e-6 times the growth
         if !(worst_rel < 1e-4) {
             failures.push(format!("{integ}: {worst_rel:e}"));
         }
@@ -155,32 +129,49 @@ fn communication_step_does_not_change_the_trajectory() {
     assert!(failures.is_empty(), "{failures:?}");
 }
 
-#[test]
-fn communication_step_does_not_change_the_staggered_trajectory_at_default_tolerances() {
-    // integrator 0: 1e-4 of the range (the iterated scheme converges its blade states within
-    // each step to the tolerances, so only the error control's step sequences differ)
-    comm_step_invariance(IntegratorKind::NewmarkDormandPrince, 1e-4);
-    // integrator 2 linearises the blade loads about each step's start, and its steps follow the
-    // communication steps: the trajectory moves, but less than both staggered schemes' own
-    // error against the fine reference on this case (p: 3.9e-3 of the range for either, φ:
-    // 5.5e-3 for integrator 2; `heli-bench accuracy --integrator 0|2 --collective-delta 5
-    // --seconds 3`): bound 5e-3
-    comm_step_invariance(IntegratorKind::NewmarkBogackiShampine, 5e-3);
-}
-
-fn comm_step_invariance(staggered: IntegratorKind, bound: f64) {
+/// The runs from the trim with collective +5 % at communication steps 0.001 and 0.05 s against
+/// the one at 0.01 s: the largest difference at t = 1, 2, 3 s, relative to each signal's range.
+fn comm_step_spread(p: Parameters, signals: &[&str]) -> f64 {
     let step = Inputs { collective_delta: 5.0, ..Inputs::default() };
-    let runs: Vec<_> = [0.001, 0.01, 0.05].iter().map(|&h| run(base(staggered), h, 3.0, 0.0, step)).collect();
+    let runs: Vec<_> = [0.001, 0.01, 0.05].iter().map(|&h| run(p.clone(), h, 3.0, 0.0, step)).collect();
+    let mut worst = 0.0f64;
     for k in [0usize, 2] {
         for t in [1.0, 2.0, 3.0] {
             let at =
                 |r: &[(f64, helielastic::vocabulary::Outputs)]| r.iter().find(|x| (x.0 - t).abs() < 1e-9).unwrap().1;
-            for s in SIGNALS {
+            for &s in signals {
                 let d = (signal(&at(&runs[k]), s) - signal(&at(&runs[1]), s)).abs() / range(&runs[1], s).max(1e-12);
-                assert!(d < bound, "{staggered:?}: comm step run {k} at {t} s: {s} differs by {d:e} of its range");
+                worst = worst.max(d);
             }
         }
     }
+    worst
+}
+
+#[test]
+fn communication_step_does_not_change_the_staggered_trajectory_at_default_tolerances() {
+    // integrator 0: 1e-4 of the range, the argument of the previous test (the iterated scheme
+    // converges its blade states within each step to the tolerances)
+    let spread = comm_step_spread(base(IntegratorKind::NewmarkDormandPrince), &SIGNALS);
+    eprintln!("NewmarkDormandPrince: communication-step spread {spread:.3e} of the ranges");
+    assert!(spread < 1e-4, "NewmarkDormandPrince: {spread:e}");
+    // integrator 2 linearises the blade loads about each step's start, and its steps follow the
+    // communication steps, so the communication step is part of its discretisation: the spread
+    // must stay within the scheme's own error at the default 0.01 s, measured against a
+    // Dormand-Prince run at rel_tol 1e-8 (two orders of magnitude below the default's error)
+    let p = base(IntegratorKind::NewmarkBogackiShampine);
+    let spread = comm_step_spread(p.clone(), &SIGNALS);
+    let step = Inputs { collective_delta: 5.0, ..Inputs::default() };
+    let own = worst(
+        &run(fine(base(IntegratorKind::DormandPrince)), 0.01, 3.0, 0.0, step),
+        &run(p, 0.01, 3.0, 0.0, step),
+        3.0,
+    );
+    eprintln!(
+        "NewmarkBogackiShampine: communication-step spread {spread:.3e}, own error {:.3e} ({}) of the ranges",
+        own.0, own.1
+    );
+    assert!(spread < own.0, "NewmarkBogackiShampine: spread {spread:e} above its own error {:e}", own.0);
 }
 
 // ------------------------------------------------------------------ 13. roundoff in the step

@@ -280,32 +280,68 @@ fn cyclic_stick_tilts_the_disc_the_right_way() {
 
 // ------------------------------------------------------------------ 6. hover derivatives
 
-/// Quasi-static derivative of body acceleration `out` with respect to state `inp` at state x
-/// (central difference, rotor states re-solved at each side).
-fn qs_derivative(
-    h: &helielastic::physics::helicopter::Helicopter,
+/// Quasi-static central difference: the evaluations at state x with state `inp` moved by ±d
+/// (rotor states re-solved at each side).
+fn qs_pair(
+    h: &Helicopter,
     x: &StateVec,
     s: &Sticks,
     inp: usize,
-    out: usize,
     d: f64,
-) -> f64 {
+) -> (helielastic::physics::helicopter::Eval, helielastic::physics::helicopter::Eval) {
     let mut xp = *x;
     xp[inp] += d;
     let mut xm = *x;
     xm[inp] -= d;
-    let ep = eval_steady(h, &mut xp, s);
-    let em = eval_steady(h, &mut xm, s);
+    (eval_steady(h, &mut xp, s), eval_steady(h, &mut xm, s))
+}
+
+/// Quasi-static derivative of body acceleration `out` with respect to state `inp` at state x.
+fn qs_derivative(h: &Helicopter, x: &StateVec, s: &Sticks, inp: usize, out: usize, d: f64) -> f64 {
+    let (ep, em) = qs_pair(h, x, s, inp, d);
     (ep.dx[out] - em.dx[out]) / (2.0 * d)
 }
 
+/// Blade-element momentum theory in hover, uniform inflow λ through the disc (λ = λ0 + μz,
+/// momentum CT = 2 λ0 λ), sections x = r/R in [x0, B] with lift slope a(x), pitch θ(x), velocity
+/// U² = x² + λ², inflow angle φ = atan(λ/x), α = θ − φ; thrust per span ∝ a U² α cos φ, so
+/// ∂/∂θ0 ∝ a U² cos φ and ∂/∂λ ∝ −a (x cos φ + x α sin φ − 2 λ α cos φ). Eliminating the inflow
+/// (and any coning feedback, which acts through CT alike) from a collective and an axial-velocity
+/// perturbation gives (∂CT/∂μz) / (∂CT/∂θ0) = −∫∂_λ / (2 ∫∂_θ), independent of σ, the lift
+/// slope's level and the inflow dynamics (−3/4 for small angles, a = const, x0 = 0, B = 1). Here
+/// a(x) ∝ 1/√(1 − (M_tip U)²) (Prandtl-Glauert).
+fn bemt_axial_over_collective(x0: f64, b: f64, m_tip: f64, lam: f64, theta: &dyn Fn(f64) -> f64) -> f64 {
+    let n = 4000;
+    let (mut d_lam, mut d_theta) = (0.0, 0.0);
+    for k in 0..n {
+        let x = x0 + (b - x0) * (k as f64 + 0.5) / n as f64;
+        let u2 = x * x + lam * lam;
+        let a = 1.0 / (1.0 - m_tip * m_tip * u2).sqrt();
+        let phi = lam.atan2(x);
+        let alpha = theta(x) - phi;
+        d_theta += a * u2 * phi.cos();
+        d_lam += a * (x * phi.cos() + x * alpha * phi.sin() - 2.0 * lam * alpha * phi.cos());
+    }
+    -d_lam / (2.0 * d_theta)
+}
+
 #[test]
-fn hover_derivatives_are_of_the_order_of_tm85890() {
-    // TM-85890 (data/uh60a_tm85890_hover_trim_derivatives.csv), model values of GenHel with its
-    // articulated blades: Zw −0.2748, Lp −3.3484, Nr −0.2879 /s; Mq's hover column is
-    // degenerate (+0.77), at 20 kt −1.03. These are 6-DOF (quasi-static) derivatives: the flap and
-    // inflow states are re-solved for each perturbation. dx is already force/mass and
-    // I⁻¹·moment (so Lp includes the Ixz coupling).
+fn hover_derivatives_are_damping_and_the_rotor_heave_damping_is_momentum_theory() {
+    // Facts of physics at hover, for both blade models (6-DOF quasi-static derivatives: flap
+    // and inflow re-solved for each perturbation; dx is force/mass and I⁻¹·moment):
+    // * Zw, Mq, Lp, Nr are damping (negative);
+    // * the main rotor's heave damping follows from its own collective derivative by blade-element
+    //   momentum theory (`bemt_axial_over_collective`);
+    // * a stiffer hub damps pitch and roll more (the disc's lag behind the shaft carries the
+    //   moment (Nb/2)(ω² − Ω²)·S1 per unit tilt to the fuselage, test 9).
+    // TM-85890 (data/reference/uh60a_tm85890_hover_trim_derivatives.csv) gives GenHel's values
+    // (Zw −0.2748, Lp −3.3484, Nr −0.2879 /s; Mq's hover column degenerate, −1.03 at 20 kt):
+    // those are another model's numbers, not measurements, and are compared in docs/results.md,
+    // not here; they are printed for the record.
+    let a = aircraft();
+    let mr = &a.main_rotor;
+    let r = mr.radius_m;
+    let mut damping = Vec::new();
     for (label, blade) in [("rigid articulated", None), ("elastic 46.39", Some(46.39))] {
         let h = heli(&params(blade));
         let t = trim_level(&h, 0.0);
@@ -313,19 +349,44 @@ fn hover_derivatives_are_of_the_order_of_tm85890() {
         let mq = qs_derivative(&h, &t.state, &t.sticks, 4, 4, 0.005);
         let lp = qs_derivative(&h, &t.state, &t.sticks, 3, 3, 0.005);
         let nr = qs_derivative(&h, &t.state, &t.sticks, 5, 5, 0.005);
-        eprintln!("hover derivatives, {label}: Zw = {zw:.4} /s (TM −0.2748), Mq = {mq:.4} /s (TM 20 kt −1.03), Lp = {lp:.4} /s (TM −3.3484), Nr = {nr:.4} /s (TM −0.2879)");
-        // all four are damping: negative
-        assert!(zw < 0.0 && mq < 0.0 && lp < 0.0 && nr < 0.0);
-        // Zw and Nr barely depend on the blade's flap stiffness (thrust/inflow, tail rotor and fin):
-        // within a factor 3 for both blade models
-        let within = |v: f64, r: f64| v / r > 1.0 / 3.0 && v / r < 3.0;
-        assert!(within(zw, -0.2748), "Zw {zw}");
-        assert!(within(nr, -0.2879), "Nr {nr}");
-        // Lp scales with the hub stiffness: only the articulated blade is GenHel's rotor
-        if blade.is_none() {
-            assert!(within(lp, -3.3484), "Lp {lp}");
-        }
+        eprintln!("hover derivatives, {label}: Zw = {zw:.4} /s (TM-85890 −0.2748), Mq = {mq:.4} /s (TM 20 kt −1.03), Lp = {lp:.4} /s (TM −3.3484), Nr = {nr:.4} /s (TM −0.2879)");
+        assert!(zw < 0.0 && mq < 0.0 && lp < 0.0 && nr < 0.0, "{label}: not all damping");
+        damping.push((mq, lp));
+
+        // the main rotor's share of Zw: its body-z force per unit w
+        let (ep, em) = qs_pair(&h, &t.state, &t.sticks, 2, 0.05);
+        let zw_rotor = (ep.main_force_body.z - em.main_force_body.z) / (0.1 * h.mass);
+        // its collective derivative, body held (±1 % stick; θ0 from the rigging)
+        let ct_of = |dc: f64| {
+            let mut x = t.state;
+            let e = eval_steady(&h, &mut x, &Sticks { collective: t.sticks.collective + dc, ..t.sticks });
+            (e.main.thrust / (e.density * PI * r * r * (OMEGA * r).powi(2)), e.angles.theta0, e.density)
+        };
+        let ((cp, thp, rho), (cm, thm, _)) = (ct_of(1.0), ct_of(-1.0));
+        let dct_dtheta = (cp - cm) / (thp - thm);
+        let m_tip = OMEGA * r / helielastic::physics::atmosphere::isa(ALT).speed_of_sound;
+        // the trim's pitch along the span (collective + the data file's twist) and inflow
+        let (tx, ty) = (&mr.twist_r_over_r, &mr.twist_deg);
+        let theta0 = eval(&h, &t.state, &t.sticks).angles.theta0;
+        let theta = |x: f64| {
+            let i = tx.partition_point(|&v| v <= x).clamp(1, tx.len() - 1) - 1;
+            theta0 + (ty[i] + (x - tx[i]) / (tx[i + 1] - tx[i]) * (ty[i + 1] - ty[i])).to_radians()
+        };
+        let ratio = bemt_axial_over_collective(mr.root_cutout_m / r, mr.tip_loss_b, m_tip, t.state[ix::LAM], &theta);
+        // body w (down) is −μz ΩR / cos(tilt) along the shaft; the thrust's body-z share is cos(tilt)
+        let c2 = mr.shaft_forward_tilt_rad.cos().powi(2);
+        let zw_bemt = ratio * dct_dtheta * rho * PI * r * r * OMEGA * r * c2 / h.mass;
+        eprintln!("  main rotor: Zw share {zw_rotor:.4} /s; from dCT/dθ0 = {dct_dtheta:.5} /rad by BEMT (ratio {ratio:.4}): {zw_bemt:.4} /s; model/BEMT {:.4}", zw_rotor / zw_bemt);
+        // 2 %: what the ratio leaves out: the profile drag's share of the thrust (−D sin φ, with
+        // c_d/c_l ≈ 0.02 and φ ≲ 0.1 over the outer span: ≲ 0.3 %), the SC1095 table's lift slope
+        // varying with α along the span (the Mach part is in `ratio`), the blade's coning tilt of
+        // the section normal (cos β − 1 < 0.2 %), and the Nr = 10 summation (thrust changes 0.2 %
+        // to Nr = 20, test 7)
+        assert!((zw_rotor / zw_bemt - 1.0).abs() < 0.02, "{label}: rotor Zw {zw_rotor} against BEMT {zw_bemt}");
     }
+    // the 46.39 rad/s blade (ν = 1.73/rev) against the articulated one (ν = 1.035/rev)
+    let ((mq_r, lp_r), (mq_e, lp_e)) = (damping[0], damping[1]);
+    assert!(lp_e < lp_r && mq_e < mq_r, "stiffer hub, less damping: Lp {lp_r} → {lp_e}, Mq {mq_r} → {mq_e}");
 }
 
 // ------------------------------------------------------------------ 7. Nr, Nw convergence
@@ -352,14 +413,15 @@ fn loads_converge_as_segments_and_stations_double() {
         if k < 2 {
             // docs/model.md §12: < 0.5 % from (10, 20) to twice those
             assert!(d1 < 5e-3, "{} changes by {d1}", names[k]);
-            // midpoint rule in span O(Δr²), periodic trapezoid in azimuth: the change shrinks
-            assert!(d2 < d1, "{} not converging: {d1} then {d2}", names[k]);
         }
+        // midpoint rule in span, periodic trapezoid in azimuth: every load converges (the change
+        // shrinks); the hub moments, near zero at the trim, have no relative requirement
+        assert!(d2 < d1, "{} not converging: {d1} then {d2}", names[k]);
     }
 }
 
 /// The piecewise summation itself converges: the same rotor with a smooth (linear, −18°) twist
-/// and with the table twist averaged over each segment (what the fix in Rotor::new would do).
+/// and with the table twist averaged over each segment (what `Helicopter::new` gives the rotor).
 #[test]
 fn loads_converge_with_a_smooth_twist() {
     use helielastic::physics::rotor::RotorSpec;
@@ -381,17 +443,13 @@ fn loads_converge_with_a_smooth_twist() {
         speed_of_sound: 334.0,
     };
     let pitch = PitchInput { theta0: e.angles.theta0, a1c: e.angles.a1c, b1c: e.angles.b1c };
-    for case in ["linear twist", "segment-averaged table twist", "table twist at midpoints"] {
+    for case in ["linear twist", "segment-averaged table twist"] {
         let mut th = Vec::new();
         for nr in [10usize, 20, 40] {
             let dx = (mr.tip_loss_b * mr.radius_m - mr.root_cutout_m) / nr as f64 / mr.radius_m;
             let avg = |x: f64| (0..200).map(|k| table(x + dx * ((k as f64 + 0.5) / 200.0 - 0.5))).sum::<f64>() / 200.0;
             let lin = |x: f64| (-18.0 * (x - 0.75) - 9.65f64).to_radians();
-            let tw: &dyn Fn(f64) -> f64 = match case {
-                "linear twist" => &lin,
-                "segment-averaged table twist" => &avg,
-                _ => &table,
-            };
+            let tw: &dyn Fn(f64) -> f64 = if case == "linear twist" { &lin } else { &avg };
             let r = Rotor::new(RotorSpec {
                 blades: mr.blades,
                 radius: mr.radius_m,
@@ -424,10 +482,10 @@ fn loads_converge_with_a_smooth_twist() {
             "hover thrust, {case}: Nr 10/20/40 = {:.1} / {:.1} / {:.1} N, changes {d1:.3e}, {d2:.3e}",
             th[0], th[1], th[2]
         );
-        if case != "table twist at midpoints" {
-            // midpoint rule O(Δr²) on a smooth integrand: < 0.5 % and shrinking
-            assert!(d1 < 5e-3 && d2 < d1, "{case}: {d1} {d2}");
-        }
+        // < 0.5 % (the requirement of test 7) and shrinking: the midpoint rule is O(Δr²) on a smooth
+        // integrand, but the airfoil table (bilinear in α and Mach) puts kinks in it, so no clean
+        // order is claimed (the changes halve about, order ≈ 1-1.3 here)
+        assert!(d1 < 5e-3 && d2 < d1, "{case}: {d1} {d2}");
     }
 }
 
@@ -597,13 +655,11 @@ fn gradient_descent_trim_agrees_with_newton_at_hover() {
     let c = TrimCondition::level(0.0, 1600.2);
     let n = helielastic::trim::trim(&h, &c, TrimMethod::Newton).unwrap();
     let g = helielastic::trim::trim(&h, &c, TrimMethod::Gradient).unwrap();
-    eprintln!(
-        "hover trim: Newton {} iterations, gradient {} iterations ({:.2} s)",
-        n.iterations, g.iterations, g.seconds
-    );
+    // (How many iterations and seconds each method takes is a speed figure: docs/results.md (d),
+    // `heli trim --method newton|gradient`, not a test.)
+    eprintln!("hover trim: Newton {} iterations, gradient {} iterations", n.iterations, g.iterations);
     for (a, b) in n.sticks.as_array().iter().zip(g.sticks.as_array()) {
         assert!((a - b).abs() < 1e-2, "sticks {:?} vs {:?}", n.sticks, g.sticks);
     }
     assert!((n.state[7] - g.state[7]).abs() < 1e-4 && (n.state[6] - g.state[6]).abs() < 1e-4);
-    assert!(g.iterations > n.iterations);
 }

@@ -62,13 +62,57 @@ mod tests {
         assert!((a.speed_of_sound - 340.29).abs() < 0.05);
         assert!((isa(5000.0).density - 0.7364).abs() < 1e-3);
     }
+    /// The rows (h in m, u_w/W20 for z0 = 0.15 ft, for z0 = 2 ft) of
+    /// data/reference/mil_f_8785c_wind_shear_examples.csv.
+    fn mil_f_8785c_examples() -> Vec<[f64; 3]> {
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/reference/mil_f_8785c_wind_shear_examples.csv");
+        let text = std::fs::read_to_string(&path).expect("read the MIL-F-8785C examples");
+        let rows: Vec<[f64; 3]> = text
+            .lines()
+            .filter(|l| l.starts_with(|c: char| c.is_ascii_digit()))
+            .map(|l| {
+                let v: Vec<f64> = l.split(',').map(|x| x.parse().expect("a number")).collect();
+                [v[0], v[2], v[3]]
+            })
+            .collect();
+        assert_eq!(rows.len(), 10, "the file has ten example heights");
+        rows
+    }
+
     #[test]
     fn shear_matches_mil_f_8785c_examples() {
-        // ratios from data/reference/mil_f_8785c_wind_shear_examples.csv (computed from the standard)
-        for (h, r046, r061) in [(1.0, 0.6306, 0.215), (10.0, 1.1012, 1.215), (600.0, 1.938, 2.9931)] {
-            assert!((wind_shear_speed(1.0, 0.046, h) - r046).abs() < 2e-3, "h={h}");
-            assert!((wind_shear_speed(1.0, 0.61, h) - r061).abs() < 2e-3, "h={h}");
+        // The standard's roughness lengths in feet, converted exactly (the file's "0.046 m" and
+        // "0.61 m" are these rounded): z0 = 0.15 ft (terminal phases) and 2 ft (other phases).
+        let (z0_c, z0_other) = (0.15 * 0.3048, 2.0 * 0.3048);
+        for [h, r_c, r_other] in mil_f_8785c_examples() {
+            // the file prints the ratios to 4 decimals (trailing zeros dropped): half a unit of the last one
+            let tol = 0.5e-4 + 1e-12;
+            let (a, b) = (wind_shear_speed(1.0, z0_c, h), wind_shear_speed(1.0, z0_other, h));
+            assert!((a - r_c).abs() < tol, "h = {h} m, z0 = 0.15 ft: {a} against {r_c}");
+            assert!((b - r_other).abs() < tol, "h = {h} m, z0 = 2 ft: {b} against {r_other}");
+            // the profile is proportional to W20 (the file is for W20 = 1 m/s)
+            assert!((wind_shear_speed(-7.5, z0_other, h) + 7.5 * r_other).abs() < 7.5 * tol);
         }
-        assert_eq!(wind_shear_speed(1.0, 0.61, 6.096), 1.0);
+        // W20 is the wind at 20 ft (6.096 m) by definition, for any roughness
+        for z0 in [0.001, z0_c, z0_other, 3.0] {
+            assert!((wind_shear_speed(2.5, z0, 6.096) - 2.5).abs() < 1e-12);
+        }
+        // at and below the roughness length the log profile would reverse: no wind there
+        assert_eq!(wind_shear_speed(2.5, z0_other, z0_other), 0.0);
+        assert_eq!(wind_shear_speed(2.5, z0_other, 0.5 * z0_other), 0.0);
+        assert!(wind_shear_speed(2.5, z0_other, 1.001 * z0_other) > 0.0);
+    }
+
+    #[test]
+    fn shear_blows_from_its_heading_once_on() {
+        // "blowing from ψ": the air moves towards ψ + π, horizontally (NED)
+        let s = WindShear { w20: 3.0, z0: 0.6096, start_time: 0.5, from_heading: 0.7 };
+        let w = s.wind_ned(true, 100.0);
+        let speed = wind_shear_speed(3.0, 0.6096, 100.0);
+        assert!((w.x + speed * 0.7f64.cos()).abs() < 1e-12 && (w.y + speed * 0.7f64.sin()).abs() < 1e-12);
+        assert_eq!(w.z, 0.0);
+        assert_eq!(s.wind_ned(false, 100.0), Vector3::zeros());
+        assert_eq!(WindShear { w20: 0.0, ..s }.wind_ned(true, 100.0), Vector3::zeros());
     }
 }

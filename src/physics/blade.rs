@@ -976,18 +976,6 @@ mod tests {
         assert!(matches!(elastic_mode(&bad, om, 40.0, 10), Err(BladeError::InvalidParameter { name: "r_m", .. })));
     }
 
-    // Performance: elastic_mode is called once at initialisation.
-    #[test]
-    fn elastic_mode_is_fast() {
-        let s = uh60a();
-        let start = std::time::Instant::now();
-        let m = elastic_mode(&s, 26.83, 46.39, DEFAULT_ELEMENTS).unwrap();
-        let dt = start.elapsed().as_secs_f64();
-        eprintln!("elastic_mode (UH-60A, 46.39 rad/s): {:.2} ms, ei_scale = {:.6}", dt * 1e3, m.ei_scale);
-        // Typically a few ms; generous bound because the test machine is shared.
-        assert!(dt < 0.25);
-    }
-
     // 6. Rigid articulated UH-60A blade (GenHel Sβ, Iβ): 1.035/rev.
     #[test]
     fn rigid_uh60a() {

@@ -423,3 +423,108 @@ impl Helicopter {
         out
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::FRAC_PI_2;
+
+    fn uh60a() -> Helicopter {
+        Helicopter::new(&Parameters { nr: 4, nw: 8, ..Parameters::default() }, &Aircraft::uh60a()).unwrap()
+    }
+
+    /// A state away from trim: every velocity, rate and angle non-zero.
+    fn state() -> StateVec {
+        let mut x = [0.0; N_STATES];
+        x[..12].copy_from_slice(&[40.0, -3.0, 2.5, 0.21, -0.13, 0.17, 0.3, -0.2, 1.1, 10.0, -5.0, -1600.0]);
+        x[ix::LAM] = 0.05;
+        x[ix::LAM_T] = 0.05;
+        x
+    }
+
+    fn rx(a: f64) -> Matrix3<f64> {
+        let (s, c) = a.sin_cos();
+        Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
+    }
+    fn ry(a: f64) -> Matrix3<f64> {
+        let (s, c) = a.sin_cos();
+        Matrix3::new(c, 0.0, s, 0.0, 1.0, 0.0, -s, 0.0, c)
+    }
+    fn rz(a: f64) -> Matrix3<f64> {
+        let (s, c) = a.sin_cos();
+        Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+    }
+    fn skew(w: &Vector3<f64>) -> Matrix3<f64> {
+        Matrix3::new(0.0, -w.z, w.y, w.z, 0.0, -w.x, -w.y, w.x, 0.0)
+    }
+
+    #[test]
+    fn body_to_ned_is_the_zyx_euler_rotation() {
+        // docs/model.md §2: ZYX Euler angles, C_bn = Rz(ψ) Ry(θ) Rx(φ), built here from the
+        // elementary rotations; float roundoff only
+        for (phi, theta, psi) in [(0.3, -0.2, 1.1), (-1.0, 0.7, -2.5), (0.0, 0.0, 0.0)] {
+            let c = Helicopter::body_to_ned(phi, theta, psi);
+            assert!((c - rz(psi) * ry(theta) * rx(phi)).norm() < 1e-15);
+            assert!((c.transpose() * c - Matrix3::identity()).norm() < 1e-14 && (c.determinant() - 1.0).abs() < 1e-14);
+        }
+        // the signs of the angles: heading 90° points the nose east, θ > 0 the nose up (above the
+        // horizon: negative down component), φ > 0 the right wing down
+        let x = Vector3::x();
+        assert!((Helicopter::body_to_ned(0.0, 0.0, FRAC_PI_2) * x - Vector3::y()).norm() < 1e-15);
+        assert!((Helicopter::body_to_ned(0.0, 0.1, 0.0) * x).z < 0.0);
+        assert!((Helicopter::body_to_ned(0.1, 0.0, 0.0) * Vector3::y()).z > 0.0);
+    }
+
+    #[test]
+    fn euler_angle_and_position_rates_are_the_kinematics_of_the_body_motion() {
+        let h = uh60a();
+        let x = state();
+        let e = h.eval(0.0, &x, &Sticks::centred(), &Vector3::zeros());
+        let w = Vector3::new(x[3], x[4], x[5]);
+        let c = |a: &[f64]| Helicopter::body_to_ned(a[0], a[1], a[2]);
+        // Ċ_bn = C_bn [ω×] (the body rotates at ω in its own axes): the derivative of C along the
+        // Euler rates, by a central difference (error O(d²) ~ 1e-11, roundoff ~ 1e-16/d), is C [ω×]
+        let d = 1e-5;
+        let (ap, am): (Vec<f64>, Vec<f64>) =
+            (0..3).map(|k| (x[ix::PHI + k] + d * e.dx[ix::PHI + k], x[ix::PHI + k] - d * e.dx[ix::PHI + k])).unzip();
+        let cdot = (c(&ap) - c(&am)) / (2.0 * d);
+        let want = c(&x[ix::PHI..ix::PHI + 3]) * skew(&w);
+        assert!((cdot - want).norm() < 1e-9, "Ċ {cdot} against C[ω×] {want}");
+        // the NED position moves with the body velocity rotated to NED
+        let v = Vector3::new(x[0], x[1], x[2]);
+        let pos_rate = Vector3::new(e.dx[ix::POS], e.dx[ix::POS + 1], e.dx[ix::POS + 2]);
+        assert!((pos_rate - c(&x[ix::PHI..ix::PHI + 3]) * v).norm() < 1e-12);
+    }
+
+    #[test]
+    fn the_loads_see_the_air_and_the_body_frame_adds_minus_omega_cross_v() {
+        let h = uh60a();
+        let x = state();
+        let s = Sticks::centred();
+        let cbn = Helicopter::body_to_ned(x[6], x[7], x[8]);
+        // gravity in body axes is the NED (0, 0, g) rotated into the body
+        let r = h.rotor_inputs(&x, &s, &Vector3::zeros(), false);
+        assert!((r.g_b - cbn.transpose() * Vector3::new(0.0, 0.0, G0)).norm() < 1e-12);
+        // a wind equal to the aircraft's own NED velocity leaves it at rest in the air
+        let v = Vector3::new(x[0], x[1], x[2]);
+        let r = h.rotor_inputs(&x, &s, &(cbn * v), false);
+        assert!(r.v_air.norm() < 1e-12, "v_air {}", r.v_air);
+        // Moving the aircraft by Δv over the ground with the wind moved alike (the air velocity, so
+        // every load, unchanged) changes the body-axes acceleration by −ω × Δv only
+        let dv = Vector3::new(3.0, -2.0, 1.5);
+        let wind = Vector3::new(1.0, 2.0, -0.5);
+        let mut x2 = x;
+        for k in 0..3 {
+            x2[k] += dv[k];
+        }
+        let e1 = h.eval(0.0, &x, &s, &wind);
+        let e2 = h.eval(0.0, &x2, &s, &(wind + cbn * dv));
+        let w = Vector3::new(x[3], x[4], x[5]);
+        let dacc = Vector3::new(e2.dx[0] - e1.dx[0], e2.dx[1] - e1.dx[1], e2.dx[2] - e1.dx[2]);
+        assert!((dacc + w.cross(&dv)).norm() < 1e-9, "Δ acceleration {dacc} against −ω×Δv {}", -w.cross(&dv));
+        // and the angular accelerations do not change at all (same air, same rates)
+        for k in 3..6 {
+            assert!((e2.dx[k] - e1.dx[k]).abs() < 1e-9);
+        }
+    }
+}

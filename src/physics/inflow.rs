@@ -76,22 +76,61 @@ mod tests {
         // and it is a stable equilibrium: more inflow gives a negative rate
         assert!(pitt_peters_rates([l0 * 1.1, 0.0, 0.0], &f, 27.0, false)[0] < 0.0);
     }
-    #[test]
-    fn forward_flight_glauert_and_fore_aft_gradient() {
-        // At high μ, λ0 → CT/(2μ) (Glauert), and the skew gives more inflow downstream (λ1c' > 0).
-        let (ct, mu) = (0.006, 0.3);
-        let f = InflowForcing { ct, mu, psi_wake: 0.0, ..Default::default() };
+    /// The steady state of the three states under constant forcing, by explicit Euler over 20 s
+    /// (step 1 ms, stable: the fastest rate here is < 100 /s; the slowest, hover λ0 at
+    /// Ω·2λ0/M0 ≈ 3.6 /s, leaves e^-70 of the start's error).
+    fn steady(f: &InflowForcing) -> [f64; 3] {
         let mut lam = [0.01, 0.0, 0.0];
         for _ in 0..20000 {
-            let r = pitt_peters_rates(lam, &f, 27.0, false);
+            let r = pitt_peters_rates(lam, f, 27.0, false);
             for i in 0..3 {
                 lam[i] += 1e-3 * r[i];
             }
         }
-        let vt = (mu * mu + lam[0] * lam[0]).sqrt();
-        assert!((lam[0] - ct / (2.0 * vt)).abs() < 0.05 * lam[0], "{lam:?}");
-        assert!(lam[2] > 0.0, "{lam:?}");
+        lam
     }
+
+    #[test]
+    fn axial_climb_is_momentum_theory() {
+        // climb at μz: λ0 (λ0 + μz) · 2 = CT, so λ0 = −μz/2 + √((μz/2)² + CT/2) (Glauert)
+        let ct = 0.0065;
+        for mu_z in [0.0, 0.01, 0.05] {
+            let lam = steady(&InflowForcing { ct, mu_z, ..Default::default() });
+            let exact = -mu_z / 2.0 + ((mu_z / 2.0).powi(2) + ct / 2.0).sqrt();
+            assert!((lam[0] - exact).abs() < 1e-12, "μz {mu_z}: {lam:?} against {exact}");
+            // an axisymmetric load leaves no harmonics
+            assert!(lam[1].abs() < 1e-15 && lam[2].abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn forward_flight_is_glauert_with_pitt_peters_fore_aft_gradient() {
+        // Pitt & Peters (1981): under a thrust-only load the steady inflow is Glauert's uniform
+        // λ0 = CT/(2 V_T) exactly (the skew coupling of L cancels in λ0), with the fore-aft gradient
+        // λ1c = (15π/32) tan(χ/2) λ0 (more inflow downstream), χ the wake skew angle from the shaft,
+        // tan χ = μ/λ; no lateral gradient. Exact: only the 1e-12 convergence of `steady`.
+        for (ct, mu) in [(0.006, 0.05), (0.006, 0.1), (0.006, 0.3), (0.004, 0.4)] {
+            let lam = steady(&InflowForcing { ct, mu, psi_wake: 0.0, ..Default::default() });
+            let vt = (mu * mu + lam[0] * lam[0]).sqrt();
+            assert!((lam[0] - ct / (2.0 * vt)).abs() < 1e-12, "μ {mu}: {lam:?}");
+            let chi = mu.atan2(lam[0]);
+            let kappa = 15.0 * PI / 32.0 * (chi / 2.0).tan();
+            assert!((lam[2] - kappa * lam[0]).abs() < 1e-12, "μ {mu}: λ1c {} against {}", lam[2], kappa * lam[0]);
+            assert!(lam[1].abs() < 1e-15, "μ {mu}: {lam:?}");
+        }
+    }
+
+    #[test]
+    fn moment_loads_tilt_the_inflow_towards_the_loaded_side() {
+        // in hover (no skew) the moment equations decouple, the moment diagonal of L is 2 and
+        // V_m = 2 λ0: λ1s = 2 C_s / V_m, λ1c = 2 C_c / V_m; a heavier-loaded side gets more inflow
+        let (ct, cs, cc) = (0.0065, 2e-4, -1e-4);
+        let lam = steady(&InflowForcing { ct, cs, cc, ..Default::default() });
+        let vm = 2.0 * lam[0];
+        assert!((lam[0] - (ct / 2.0).sqrt()).abs() < 1e-12);
+        assert!((lam[1] - 2.0 * cs / vm).abs() < 1e-12 && (lam[2] - 2.0 * cc / vm).abs() < 1e-12, "{lam:?}");
+    }
+
     #[test]
     fn edgewise_inflow_is_stable() {
         // the linearised inflow dynamics must decay at every skew angle (all eigenvalues of the
