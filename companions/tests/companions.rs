@@ -1,11 +1,10 @@
-//! The companion FMUs through their C functions (called through the rlib): WindShear equals
-//! `wind_shear_speed` (zero before start_time), RateDamper's signs, the state machine, refusals
+//! The companion FMUs through their C functions (called through the rlib): WindShear's switch-on
+//! and direction (its profile: pytests/test_coupling.py against MIL-F-8785C), RateDamper's signs, the state machine, refusals
 //! through the logger, FMU states and their serialization, a wrong GUID.
 
 use heli_companions::exports::*;
 use heli_companions::{table, GUIDS, MODEL_DESCRIPTIONS};
 use helielastic::fmi::types::*;
-use helielastic::physics::atmosphere::wind_shear_speed;
 use std::ffi::{CStr, CString};
 use std::os::raw::c_void;
 use std::sync::Mutex;
@@ -90,8 +89,11 @@ fn descriptions_carry_their_guids() {
     assert_ne!(GUIDS[0], GUIDS[1]);
 }
 
+/// The profile itself is checked against the MIL-F-8785C examples through the packaged FMU
+/// (pytests/test_coupling.py); here: nothing before start_time, W20 at 20 ft (the standard's
+/// definition), the wind blowing from `heading` (the air moving towards heading + π), horizontal.
 #[test]
-fn wind_shear_is_the_built_in_formula() {
+fn wind_shear_blows_from_its_heading_after_its_start_time() {
     let m = &table::WIND_SHEAR;
     let f = Fmu::new("shear", GUIDS[0]).expect("instantiate");
     let par = ["W20", "z0", "start_time", "heading"].map(|n| f.vr(m, n));
@@ -106,12 +108,20 @@ fn wind_shear_is_the_built_in_formula() {
         assert_eq!(f.step(t, 0.25), fmi2OK);
         t += 0.25;
         f.set(&[alt], &[h_alt]);
-        let on = t >= 0.5;
-        let s = if on { wind_shear_speed(2.5, 0.61, h_alt) } else { 0.0 };
-        let want = [-heading.cos() * s, -heading.sin() * s, 0.0];
-        assert_eq!(f.get(&wind).1, want, "h = {h_alt}, t = {t}");
+        let w = f.get(&wind).1;
+        let speed = w[0].hypot(w[1]);
+        assert_eq!(w[2], 0.0, "horizontal");
+        if t < 0.5 {
+            assert_eq!(speed, 0.0, "zero before start_time (t = {t})");
+        } else if h_alt <= 0.61 {
+            assert_eq!(speed, 0.0, "no wind at or below the roughness length");
+        } else {
+            assert!((w[0] / speed + heading.cos()).abs() < 1e-12 && (w[1] / speed + heading.sin()).abs() < 1e-12);
+        }
+        if h_alt == 6.096 {
+            assert!((speed - 2.5).abs() < 1e-12, "W20 is the wind 20 ft above ground");
+        }
     }
-    assert!((wind_shear_speed(2.5, 0.61, 6.096) - 2.5).abs() < 1e-12);
 }
 
 #[test]

@@ -56,12 +56,27 @@ mod tests {
     use super::*;
     #[test]
     fn isa_sea_level_and_tropopause_values() {
-        // ICAO standard atmosphere table: 1.225 kg/m³, 340.29 m/s at 0 m; 0.7364 kg/m³ at 5000 m.
-        let a = isa(0.0);
-        assert!((a.density - 1.225).abs() < 1e-3);
-        assert!((a.speed_of_sound - 340.29).abs() < 0.05);
-        assert!((isa(5000.0).density - 0.7364).abs() < 1e-3);
+        // ICAO standard atmosphere (Doc 7488) at geopotential altitudes (the model takes h as
+        // geopotential: h²/R_E = 19 m at 11 km), density kg/m³ and speed of sound m/s as the table
+        // prints them (half a unit of the last digit, plus 2e-5 relative for R = 287.053 against
+        // the standard's 287.05287):
+        for (h, rho, a, drho, da) in [
+            (0.0, 1.225, 340.29, 5e-4, 5e-3),
+            (1000.0, 1.1116, 336.43, 5e-5, 5e-3),
+            (2000.0, 1.0065, 332.53, 5e-5, 5e-3),
+            (5000.0, 0.73612, 320.53, 5e-6, 5e-3),
+            (11000.0, 0.36392, 295.07, 5e-6, 5e-3),
+        ] {
+            let air = isa(h);
+            assert!((air.density - rho).abs() < drho + 2e-5 * rho, "h = {h}: ρ {}", air.density);
+            assert!((air.speed_of_sound - a).abs() < da + 2e-5 * a, "h = {h}: a {}", air.speed_of_sound);
+        }
+        // outside the troposphere the model holds the bounds' values (documented clamp)
+        assert_eq!(isa(15_000.0).density, isa(11_000.0).density);
+        assert_eq!(isa(-900.0).density, isa(-500.0).density);
+        assert!(isa(-500.0).density > isa(0.0).density);
     }
+
     /// The rows (h in m, u_w/W20 for z0 = 0.15 ft, for z0 = 2 ft) of
     /// data/reference/mil_f_8785c_wind_shear_examples.csv.
     fn mil_f_8785c_examples() -> Vec<[f64; 3]> {

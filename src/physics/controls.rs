@@ -75,4 +75,35 @@ mod tests {
         assert!(at(50.0, 50.0, 100.0, 50.0).b1c < at(50.0, 50.0, 0.0, 50.0).b1c);
         assert!(at(50.0, 100.0, 50.0, 50.0).a1c < at(50.0, 0.0, 50.0, 50.0).a1c);
     }
+
+    #[test]
+    fn collective_and_lateral_rigging_are_the_genhel_mixing_samples() {
+        // data/reference/uh60_genhel_control_mixing_samples.csv (J-GenHel's mixing, each stick
+        // moved alone from 50 %): the main-rotor collective θ0 (out3) and the lateral cyclic
+        // A1c (out1) at every sample, to the file's 4 decimals (half a unit, plus 1e-4 deg for
+        // the linear fit through the 0/50/100 % samples rounded to 4 decimals)
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("data/reference/uh60_genhel_control_mixing_samples.csv");
+        let text = std::fs::read_to_string(path).expect("read the mixing samples");
+        let a = Aircraft::uh60a();
+        let mut n = 0;
+        for line in text.lines().filter(|l| l.starts_with(|c: char| c.is_ascii_lowercase()) && !l.starts_with("axis")) {
+            let f: Vec<&str> = line.split(',').collect();
+            let pct: f64 = f[1].parse().unwrap();
+            let (out1, out3): (f64, f64) = (f[2].parse().unwrap(), f[4].parse().unwrap());
+            let mut s = Sticks::centred();
+            match f[0] {
+                "lat" => s.lateral = pct,
+                "lon" => s.longitudinal = pct,
+                "col" => s.collective = pct,
+                "ped" => s.pedal = pct,
+                other => panic!("axis {other}"),
+            }
+            let b = blade_angles(&a.rigging, &s);
+            assert!((b.theta0.to_degrees() - out3).abs() < 1.5e-4, "{line}: θ0 {}", b.theta0.to_degrees());
+            assert!((b.a1c.to_degrees() - out1).abs() < 1.5e-4, "{line}: A1c {}", b.a1c.to_degrees());
+            n += 1;
+        }
+        assert_eq!(n, 12, "four axes × three samples");
+    }
 }

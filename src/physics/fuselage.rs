@@ -198,3 +198,154 @@ impl Airframe {
         AirframeLoads { force, moment, stab_incidence: incidence }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const DEG: f64 = std::f64::consts::PI / 180.0;
+
+    fn no_wash() -> RotorWash {
+        RotorWash { v_induced: 0.0, skew_deg: 90.0, a1f_deg: 0.0, shaft_up: Vector3::new(0.0, 0.0, -1.0) }
+    }
+
+    /// The UH-60A airframe with some of its parts taken away (zero area, zero tables).
+    fn airframe(fuselage: bool, stabilator: bool, fin: bool) -> Airframe {
+        let mut a = Aircraft::uh60a();
+        if !fuselage {
+            let f = &mut a.fuselage;
+            for t in [
+                &mut f.drag_over_q_m2,
+                &mut f.lift_over_q_m2,
+                &mut f.pitch_over_q_m3,
+                &mut f.side_over_q_m2,
+                &mut f.roll_over_q_m3,
+                &mut f.yaw_over_q_m3,
+                &mut f.lift_increment_over_q_m2,
+                &mut f.drag_increment_over_q_m2,
+                &mut f.pitch_increment_over_q_m3,
+            ] {
+                t.iter_mut().for_each(|v| *v = 0.0);
+            }
+        }
+        if !stabilator {
+            a.stabilator.area_m2 = 0.0;
+        }
+        if !fin {
+            a.fin.area_m2 = 0.0;
+        }
+        Airframe::new(&a)
+    }
+
+    #[test]
+    fn stabilator_schedule_is_genhels() {
+        // data/reference/uh60a_genhel_stabilator_schedule_computed.csv (J-GenHel's stabSched.jl at
+        // q = 0, a_y = 0), incidence deg against Veq (kt) for collective 30-70 %, printed to 3
+        // decimals: half a unit of the last one
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("data/reference/uh60a_genhel_stabilator_schedule_computed.csv");
+        let text = std::fs::read_to_string(path).expect("read the schedule");
+        let af = airframe(true, true, true);
+        let mut n = 0;
+        for line in text.lines().filter(|l| l.starts_with(|c: char| c.is_ascii_digit())) {
+            let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+            for (k, coll) in [30.0, 40.0, 50.0, 60.0, 70.0].iter().enumerate() {
+                let i = af.stabilator_incidence(v[0], *coll, 0.0, 0.0) / DEG;
+                assert!(
+                    (i - v[k + 1]).abs() < 0.5e-3 + 1e-9,
+                    "Veq {} kt, collective {coll} %: {i} against {}",
+                    v[0],
+                    v[k + 1]
+                );
+                n += 1;
+            }
+        }
+        assert_eq!(n, 17 * 5);
+        // the file's formula for the rate and lateral-acceleration terms (away from the stops):
+        // + 0.16 q (deg/s) and − 0.0433 min(Veq − 30, 30) clamp(a_y/g, ±0.13)
+        let at = |q: f64, ay: f64| af.stabilator_incidence(100.0, 50.0, q, ay) / DEG;
+        assert!((at(5.0, 0.0) - at(0.0, 0.0) - 0.16 * 5.0).abs() < 1e-9);
+        assert!((at(0.0, 0.1) - at(0.0, 0.0) + 0.0433 * 30.0 * 0.1).abs() < 1e-9);
+        assert!((at(0.0, -0.5) - at(0.0, 0.0) - 0.0433 * 30.0 * 0.13).abs() < 1e-9);
+        let at45 = |ay: f64| af.stabilator_incidence(45.0, 50.0, 0.0, ay) / DEG;
+        assert!((at45(0.1) - at45(0.0) + 0.0433 * 15.0 * 0.1).abs() < 1e-9);
+    }
+
+    #[test]
+    fn fuselage_drag_lies_along_the_relative_wind_and_lift_across_it() {
+        // at zero sideslip the fuselage force along the relative wind is −q (D/q)(α) of the GenHel
+        // table, across it (upwards) q (L/q)(α), sideways q (Y/q)(0); α = atan2(w, u); at the table's
+        // nodes the lookups are exact: float roundoff only
+        let a = Aircraft::uh60a();
+        let f = &a.fuselage;
+        let af = airframe(true, false, false);
+        let (rho, speed) = (1.0, 60.0);
+        let q = 0.5 * rho * speed * speed;
+        let at = |table: &[f64], x: f64, xs: &[f64]| table[xs.iter().position(|&v| v == x).unwrap()];
+        for alpha_deg in [-20.0, -10.0, 0.0, 5.0, 15.0] {
+            let al = alpha_deg * DEG;
+            let v = Vector3::new(al.cos(), 0.0, al.sin()) * speed;
+            let l = af.loads(&v, &Vector3::zeros(), rho, &no_wash(), 50.0, 100.0);
+            let drag = q
+                * (at(&f.drag_over_q_m2, alpha_deg, &f.alpha_deg)
+                    + at(&f.drag_increment_over_q_m2, 0.0, &f.abs_beta_deg));
+            let lift = q
+                * (at(&f.lift_over_q_m2, alpha_deg, &f.alpha_deg) + at(&f.lift_increment_over_q_m2, 0.0, &f.beta_deg));
+            let along = l.force.dot(&(v / speed));
+            let up = l.force.dot(&Vector3::new(al.sin(), 0.0, -al.cos()));
+            assert!((along + drag).abs() < 1e-9 * q, "α {alpha_deg}°: {along} against drag {drag}");
+            assert!((up - lift).abs() < 1e-9 * q, "α {alpha_deg}°: {up} against lift {lift}");
+            assert!((l.force.y - q * at(&f.side_over_q_m2, 0.0, &f.beta_deg)).abs() < 1e-9 * q);
+            // the moment about the CG: the force at the reference point plus the table's moments
+            let r = Vector3::from(f.reference_point_m);
+            let m_table = Vector3::new(
+                q * at(&f.roll_over_q_m3, 0.0, &f.beta_deg),
+                q * (at(&f.pitch_over_q_m3, alpha_deg, &f.alpha_deg)
+                    + at(&f.pitch_increment_over_q_m3, 0.0, &f.abs_beta_deg)),
+                q * at(&f.yaw_over_q_m3, 0.0, &f.beta_deg),
+            );
+            assert!((l.moment - r.cross(&l.force) - m_table).norm() < 1e-9 * q);
+        }
+    }
+
+    #[test]
+    fn airframe_loads_scale_with_the_dynamic_pressure() {
+        // all tables are force/q and moment/q: at fixed angles (no rotor wash, no rates, the same
+        // schedule airspeed) the loads grow as ρ V²
+        let af = airframe(true, true, true);
+        let v = Vector3::new(50.0, 4.0, 3.0);
+        let base = af.loads(&v, &Vector3::zeros(), 1.0, &no_wash(), 50.0, 100.0);
+        assert!(base.force.norm() > 100.0 && base.moment.norm() > 100.0);
+        for (k_rho, k_v) in [(2.0, 1.0), (1.0, 2.0), (0.5, 3.0)] {
+            let l = af.loads(&(v * k_v), &Vector3::zeros(), k_rho, &no_wash(), 50.0, 100.0);
+            let k = k_rho * k_v * k_v;
+            assert!((l.force - base.force * k).norm() < 1e-9 * k * base.force.norm());
+            assert!((l.moment - base.moment * k).norm() < 1e-9 * k * base.moment.norm());
+        }
+    }
+
+    #[test]
+    fn the_fin_is_a_weathervane_and_the_stabilator_stabilises_pitch() {
+        // fin alone: wind from the right (β > 0) yaws the nose right, into the wind (N > 0), and
+        // from the left the other way; stabilator alone: more angle of attack pitches the nose
+        // down (the tail is behind the CG, the fuselage's downwash table has dε/dα < 1)
+        let (fin, stab) = (airframe(false, false, true), airframe(false, true, false));
+        let rates = Vector3::zeros();
+        for beta_deg in [2.0f64, 5.0, 10.0, 20.0] {
+            let b = beta_deg * DEG;
+            let n = |sign: f64| {
+                fin.loads(&(Vector3::new(b.cos(), sign * b.sin(), 0.0) * 60.0), &rates, 1.0, &no_wash(), 50.0, 100.0)
+                    .moment
+                    .z
+            };
+            assert!(n(1.0) > 0.0 && n(-1.0) < 0.0, "β ±{beta_deg}°: N {} / {}", n(1.0), n(-1.0));
+        }
+        let m = |alpha_deg: f64| {
+            let a = alpha_deg * DEG;
+            stab.loads(&(Vector3::new(a.cos(), 0.0, a.sin()) * 60.0), &rates, 1.0, &no_wash(), 50.0, 100.0).moment.y
+        };
+        for alpha_deg in [-6.0, -3.0, 0.0, 3.0, 6.0] {
+            assert!(m(alpha_deg + 1.0) < m(alpha_deg), "M_α ≥ 0 at α = {alpha_deg}°");
+        }
+    }
+}

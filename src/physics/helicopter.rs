@@ -527,4 +527,65 @@ mod tests {
             assert!((e2.dx[k] - e1.dx[k]).abs() < 1e-9);
         }
     }
+
+    #[test]
+    fn the_newmark_system_is_the_flap_rows_of_eval() {
+        // `blade_matrices` (block-diagonal: main rotor, tail rotor) and `blade_loads[_at]` are the
+        // Newmark system M z̈ + C ż + K z = Q whose solution must be `eval`'s flap accelerations
+        let h = uh60a();
+        let mut x = state();
+        x[ix::FLAP..ix::FLAP + 6].copy_from_slice(&[0.05, 0.01, -0.02, 0.01, 0.003, -0.002]);
+        x[ix::FLAP_D..ix::FLAP_D + 6].copy_from_slice(&[0.3, -0.2, 0.1, 0.5, 0.2, -0.1]);
+        let (s, wind) = (Sticks::centred(), Vector3::new(1.0, -2.0, 0.5));
+        let e = h.eval(0.0, &x, &s, &wind);
+        let q = Helicopter::blade_loads(&e);
+        assert_eq!(q, h.blade_loads_at(&x, &s, &wind, false));
+        let (m, c, k) = h.blade_matrices();
+        for i in 0..N_BLADE {
+            let mut lhs = 0.0;
+            let mut scale = q[i].abs();
+            for j in 0..N_BLADE {
+                if (i < 3) != (j < 3) {
+                    // the rotors are not coupled structurally
+                    assert_eq!((m[i * 6 + j], c[i * 6 + j], k[i * 6 + j]), (0.0, 0.0, 0.0));
+                }
+                let t = [
+                    m[i * 6 + j] * e.dx[ix::FLAP_D + j],
+                    c[i * 6 + j] * x[ix::FLAP_D + j],
+                    k[i * 6 + j] * x[ix::FLAP + j],
+                ];
+                lhs += t.iter().sum::<f64>();
+                scale = t.iter().fold(scale, |a, v| a.max(v.abs()));
+            }
+            assert!((lhs - q[i]).abs() <= 1e-12 * scale, "row {i}: {lhs} against Q {}", q[i]);
+        }
+        // and the flap coordinates' rates are the flap rates
+        assert_eq!(e.dx[ix::FLAP..ix::FLAP + 6], x[ix::FLAP_D..ix::FLAP_D + 6]);
+    }
+
+    #[test]
+    fn the_built_in_shear_blows_from_its_start_time_on() {
+        let p = Parameters {
+            nr: 4,
+            nw: 8,
+            wind_shear_w20: 3.0,
+            wind_shear_start_time: 0.5,
+            initial_heading: 0.4,
+            ..Parameters::default()
+        };
+        let h = Helicopter::new(&p, &Aircraft::uh60a()).unwrap();
+        assert!(!h.shear_on(0.5 - 1e-12) && h.shear_on(0.5) && h.shear_on(7.0));
+        let ext = Vector3::new(1.0, -2.0, 0.5);
+        let shear =
+            WindShear { w20: 3.0, z0: p.wind_shear_z0, start_time: 0.5, from_heading: 0.4 }.wind_ned(true, 100.0);
+        assert!(shear.norm() > 1.0);
+        assert_eq!(h.wind(0.4, 100.0, &ext), ext);
+        assert_eq!(h.wind(0.6, 100.0, &ext), shear + ext);
+        // eval switches it by the time, as eval_shear does explicitly
+        let x = state();
+        let s = Sticks::centred();
+        assert_eq!(h.eval(0.4, &x, &s, &ext).dx, h.eval_shear(0.4, &x, &s, &ext, false).dx);
+        assert_eq!(h.eval(0.6, &x, &s, &ext).dx, h.eval_shear(0.6, &x, &s, &ext, true).dx);
+        assert_ne!(h.eval(0.4, &x, &s, &ext).dx, h.eval(0.6, &x, &s, &ext).dx);
+    }
 }

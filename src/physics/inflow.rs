@@ -171,4 +171,67 @@ mod tests {
         let b = run(PI / 2.0);
         assert!((a[0] - b[0]).abs() < 1e-9 && (a[2] - b[1]).abs() < 1e-9 && b[2].abs() < 1e-9, "{a:?} {b:?}");
     }
+
+    #[test]
+    fn steady_inflow_is_the_skewed_l_matrix_times_the_loads() {
+        // Pitt & Peters: at steady state V L⁻¹ λ = C, so λ = L (C_T/V_T, C_s/V_m, C_c/V_m) with, in
+        // the wake frame (ψ_wake = 0), X = tan(χ/2), V_T = √(μ² + λt²) and the mass-flow parameter
+        // V_m = (μ² + λt (λt + λ0)) / V_T (the module doc's L and sign convention):
+        // λ0 = C_T/(2V_T) − (15πX/64) C_c/V_m, λ1s = 2(1+X²) C_s/V_m, λ1c = (15πX/64) C_T/V_T + 2(1−X²) C_c/V_m
+        for (mu, mu_z) in [(0.08, 0.0), (0.25, 0.0), (0.15, 0.02), (0.35, -0.004)] {
+            let f = InflowForcing { ct: 0.0065, cs: 4e-4, cc: -3e-4, mu, mu_z, psi_wake: 0.0 };
+            let lam = steady(&f);
+            let lt = lam[0] + mu_z;
+            let vt = (mu * mu + lt * lt).sqrt();
+            let vm = (mu * mu + lt * (lt + lam[0])) / vt;
+            let x = (mu.atan2(lt) / 2.0).tan();
+            let b = 15.0 * PI * x / 64.0;
+            let want = [
+                f.ct / (2.0 * vt) - b * f.cc / vm,
+                2.0 * (1.0 + x * x) * f.cs / vm,
+                b * f.ct / vt + 2.0 * (1.0 - x * x) * f.cc / vm,
+            ];
+            for k in 0..3 {
+                assert!((lam[k] - want[k]).abs() < 1e-12, "μ {mu}, μz {mu_z}: λ {lam:?} against {want:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn inflow_starts_with_the_apparent_mass_of_pitt_peters() {
+        // from λ = 0 a load step accelerates the inflow by Ω M⁻¹ C, with Pitt-Peters' apparent
+        // masses (potential flow of an impulsively loaded disc) M = diag(8/(3π), 16/(45π), 16/(45π))
+        let omega = 27.0;
+        let f = InflowForcing { ct: 0.0065, cs: 4e-4, cc: -3e-4, mu: 0.1, ..Default::default() };
+        let r = pitt_peters_rates([0.0; 3], &f, omega, false);
+        let (m0, m1) = (8.0 / (3.0 * PI), 16.0 / (45.0 * PI));
+        let want = [omega * f.ct / m0, omega * f.cs / m1, omega * f.cc / m1];
+        for k in 0..3 {
+            assert!((r[k] - want[k]).abs() < 1e-12 * want[k].abs(), "{r:?} against {want:?}");
+        }
+        // the uniform (tail-rotor) model keeps λ0's equation and no harmonics
+        let u = pitt_peters_rates([0.02, 0.01, -0.01], &f, omega, true);
+        let vt = (f.mu * f.mu + 0.02f64.powi(2)).sqrt();
+        assert!((u[0] - omega * (f.ct - 2.0 * vt * 0.02) / m0).abs() < 1e-12 && u[1] == 0.0 && u[2] == 0.0);
+    }
+
+    #[test]
+    fn rotating_the_flight_direction_and_the_loads_rotates_the_inflow() {
+        // the physics does not know where ψ = 0 is: turning the wake's downstream direction by δ
+        // and the load distribution with it turns the steady inflow distribution by δ
+        // (a first harmonic a cos ψ + b sin ψ turned by δ: (a, b) → (a cos δ − b sin δ, b cos δ + a sin δ))
+        let turn = |c: f64, s: f64, d: f64| (c * d.cos() - s * d.sin(), s * d.cos() + c * d.sin());
+        let (cs, cc) = (4e-4, -3e-4);
+        let base = steady(&InflowForcing { ct: 0.0065, cs, cc, mu: 0.2, mu_z: 0.01, psi_wake: 0.0 });
+        for d in [0.7, 2.0, -1.2] {
+            let (cc2, cs2) = turn(cc, cs, d);
+            let lam = steady(&InflowForcing { ct: 0.0065, cs: cs2, cc: cc2, mu: 0.2, mu_z: 0.01, psi_wake: d });
+            let (lc, ls) = turn(base[2], base[1], d);
+            assert!((lam[0] - base[0]).abs() < 1e-12, "δ {d}: {lam:?}");
+            assert!(
+                (lam[2] - lc).abs() < 1e-12 && (lam[1] - ls).abs() < 1e-12,
+                "δ {d}: {lam:?} against {base:?} turned"
+            );
+        }
+    }
 }

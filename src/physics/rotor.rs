@@ -697,4 +697,45 @@ mod tests {
             }
         }
     }
+
+    #[test]
+    fn newmark_matrices_are_the_flap_equations_of_loads() {
+        // `mbc_matrices` (the Newmark system M q̈ + C q̇ + K q = Q, Q = `q_modal`) and `loads`'
+        // q_acc are two writings of the multi-blade flap equations of the module doc: they agree to
+        // roundoff, with and without structural damping, for the elastic and the rigid mode
+        use crate::physics::aircraft::Aircraft;
+        use crate::vocabulary::Parameters;
+        let kin = RotorKinematics {
+            v_hub: Vector3::new(-50.0, 4.0, 3.0),
+            omega_body: Vector3::new(0.1, -0.2, 0.05),
+            gravity: Vector3::new(0.5, 0.2, -9.8),
+            density: 1.1,
+            speed_of_sound: 335.0,
+        };
+        let pitch = PitchInput { theta0: 0.2, a1c: 0.03, b1c: -0.08 };
+        let (q, qd, lam) = ([0.05, 0.01, -0.02], [0.3, -0.2, 0.1], [0.05, 0.01, -0.02]);
+        for elastic in [true, false] {
+            let p = Parameters { nr: 5, nw: 8, elastic_blade: elastic, ..Parameters::default() };
+            let heli = crate::physics::helicopter::Helicopter::new(&p, &Aircraft::uh60a()).unwrap();
+            for zeta in [0.0, 0.03] {
+                for base in [&heli.main, &heli.tail] {
+                    let rotor = Rotor { damping_ratio: zeta, ..base.clone() };
+                    let l = rotor.loads(&kin, &pitch, &q, &qd, &lam);
+                    let (m, c, k) = rotor.mbc_matrices();
+                    for i in 0..3 {
+                        let terms: Vec<f64> = (0..3)
+                            .flat_map(|j| [m[3 * i + j] * l.q_acc[j], c[3 * i + j] * qd[j], k[3 * i + j] * q[j]])
+                            .collect();
+                        let scale = terms.iter().fold(l.q_modal[i].abs(), |a, t| a.max(t.abs()));
+                        let lhs: f64 = terms.iter().sum();
+                        assert!(
+                            (lhs - l.q_modal[i]).abs() <= 1e-12 * scale,
+                            "elastic {elastic}, ζ {zeta}, row {i}: M q̈ + C q̇ + K q = {lhs}, Q = {}",
+                            l.q_modal[i]
+                        );
+                    }
+                }
+            }
+        }
+    }
 }
