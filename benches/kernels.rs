@@ -1,5 +1,5 @@
 //! Criterion benchmarks of HeliElastic's hot paths (docs/performance.md), all at the default
-//! flight condition (100 kt = 51.44 m/s, 1600 m, UH-60A, elastic blade, Nr = 10, Nw = 20):
+//! flight condition (100 kt = 51.444 m/s, 1600 m, UH-60A, elastic blade, Nr = 10, Nw = 20):
 //!
 //! * `rotor_loads`: `Rotor::loads` of the main rotor at the trimmed state (the Nr × Nw
 //!   blade-element summation, the multi-blade flap equations, Pitt-Peters rates);
@@ -10,6 +10,10 @@
 //! * `trim_newton_100kt`: `trim::trim` with the default method (Newton / Levenberg-Marquardt);
 //! * `elastic_mode_46.39`: `blade::elastic_mode`, the FE flap mode of the UH-60A blade scaled to
 //!   46.39 rad/s (the root search on the stiffness scale), run once when a model is built.
+//! * `newmark_6dof/solve|factor_and_solve`: one Newmark step of the blade modes (6 DOF, the
+//!   trimmed state's load Jacobians in the effective matrix), the matrix factored once, or
+//!   factored again at every step (a new step size), as after every change of the Runge-Kutta
+//!   step.
 //!
 //! `scripts/bench` runs them with short warm-up and measurement times.
 
@@ -20,6 +24,7 @@ mod model;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use helielastic::trim::{self, TrimCondition, TrimMethod};
+use helielastic::vocabulary::units::KNOT;
 use helielastic::vocabulary::IntegratorKind;
 use std::hint::black_box;
 
@@ -62,7 +67,7 @@ fn do_step(c: &mut Criterion) {
 
 fn trim_newton(c: &mut Criterion) {
     let sim = model::trimmed(10, 20, IntegratorKind::NewmarkDormandPrince);
-    let cond = TrimCondition::level(51.44, 1600.2);
+    let cond = TrimCondition::level(100.0 * KNOT, 1600.2);
     c.bench_function("trim_newton_100kt", |b| {
         b.iter(|| black_box(trim::trim(sim.helicopter(), black_box(&cond), TrimMethod::Newton).expect("trim")))
     });
@@ -76,5 +81,16 @@ fn elastic_mode(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, rotor_and_eval, do_step, trim_newton, elastic_mode);
+fn newmark(c: &mut Criterion) {
+    let sim = model::trimmed(10, 20, IntegratorKind::NewmarkDormandPrince);
+    let mut g = c.benchmark_group("newmark_6dof");
+    for (name, refactor) in [("solve", false), ("factor_and_solve", true)] {
+        let mut nm = model::newmark_fixture(&sim);
+        // two steps per iteration: with `refactor`, each at a step size other than the last
+        g.bench_function(name, |b| b.iter(|| black_box(model::newmark_steps(&mut nm, 2, refactor))));
+    }
+    g.finish();
+}
+
+criterion_group!(benches, rotor_and_eval, do_step, trim_newton, newmark, elastic_mode);
 criterion_main!(benches);

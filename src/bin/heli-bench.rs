@@ -16,7 +16,9 @@
 //!                 [--rigid] [--blade-frequency W]
 //!                                           library run against a fine reference (step input at 1 s,
 //!                                           0.01 s communication steps): worst |Δ| / range per output
-//! heli-bench kernel NAME N                  run NAME (loads | eval | dostep | dostep1 | dostep2 | trim | grid-step NR NW)
+//! heli-bench kernel NAME N                  run NAME (loads | eval | dostep | dostep1 | dostep2 | trim | grid-step NR NW
+//!                                           | newmark | newmark-factor: Newmark steps of the blade modes,
+//!                                           the effective matrix factored once / every step)
 //!                                           N times after the set-up, for instruction counting with
 //!                                           valgrind --tool=callgrind (count(N) − count(0)) / N
 //! ```
@@ -28,6 +30,7 @@ mod model;
 
 use fmu::{output_vrs, Fmu};
 use helielastic::trim::{self, TrimCondition, TrimMethod};
+use helielastic::vocabulary::units::KNOT;
 use helielastic::vocabulary::IntegratorKind;
 use std::hint::black_box;
 use std::time::Instant;
@@ -268,7 +271,7 @@ fn trim_bench(a: &Args) {
     let nw: i32 = a.get("--nw", 20);
     let sim = model::trimmed(nr, nw, IntegratorKind::NewmarkDormandPrince);
     let heli = sim.helicopter();
-    let cond = TrimCondition::level(51.44, 1600.2);
+    let cond = TrimCondition::level(100.0 * KNOT, 1600.2);
     let mut cpu = Vec::new();
     let mut last = None;
     // 20 trims per timed block: the thread CPU clock of some VMs ticks in milliseconds
@@ -312,7 +315,7 @@ fn outputs(a: &Args) {
     let mut out = vec![0.0; vrs.len()];
     f.get_reals(&vrs, &mut out);
     for (r, x) in vrs.iter().zip(&out) {
-        let name = helielastic::fmi::variables::by_vr(*r).map_or("?", |v| v.name);
+        let name = helielastic::vocabulary::variables::by_vr(*r).map_or("?", |v| v.name);
         println!("{name} {x:.12e}");
     }
 }
@@ -456,7 +459,7 @@ fn kernel(a: &Args) {
         }
         "trim" => {
             let sim = model::trimmed(10, 20, IntegratorKind::NewmarkDormandPrince);
-            let cond = TrimCondition::level(51.44, 1600.2);
+            let cond = TrimCondition::level(100.0 * KNOT, 1600.2);
             for _ in 0..n {
                 black_box(trim::trim(sim.helicopter(), &cond, TrimMethod::Newton).expect("trim"));
             }
@@ -468,6 +471,11 @@ fn kernel(a: &Args) {
             for k in 1..=n {
                 sim.advance(k as f64 * 0.01).expect("advance");
             }
+        }
+        "newmark" | "newmark-factor" => {
+            let sim = model::trimmed(10, 20, IntegratorKind::NewmarkDormandPrince);
+            let mut nm = model::newmark_fixture(&sim);
+            black_box(model::newmark_steps(&mut nm, n, name == "newmark-factor"));
         }
         other => panic!("unknown kernel `{other}`"),
     }
