@@ -164,25 +164,19 @@ def _refused_before_step(heli, start):
     return None
 
 
-def _numbers(text):
-    return [float(x) for x in re.findall(r"[-+]?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?", text)]
-
-
 @pytest.mark.parametrize("name,value", [("Nr", 0), ("Nw", 3), ("mass", -1.0)])
 def test_out_of_range_parameter_is_refused(make_heli, variables, name, value):
     heli = make_heli()
     err = _refused_before_step(heli, dict(FAST, **{name: value}))
     assert err is not None, f"{name}={value} was accepted"
     assert err.status == fmi2Error
-    status, category, log = last_message(heli)
-    assert (status, category) == (fmi2Error, "logStatusError"), heli.messages[-1]
-    assert log.startswith(f"fmi2ExitInitializationMode: parameter `{name}` = "), log
+    # the whole message: the function, the parameter, its value and the range of
+    # modelDescription.xml (an independent statement of it: the XML the importer reads)
     v = variables[name]
-    nums = _numbers(log)
-    if v.min is not None:
-        assert float(v.min) in nums, f"min {v.min} of {name} not in: {log}"
-    if v.max is not None:
-        assert float(v.max) in nums, f"max {v.max} of {name} not in: {log}"
+    assert last_message(heli) == (
+        fmi2Error, "logStatusError",
+        f"fmi2ExitInitializationMode: parameter `{name}` = {value:g} is out of range: "
+        f"allowed [{float(v.min):g}, {float(v.max):g}]")
     with pytest.raises(FMICallException):
         heli.step(H, 0.0)
 
@@ -193,10 +187,14 @@ def test_blade_frequency_below_its_floor_is_refused_naming_the_floor(make_heli):
     heli = make_heli()
     err = _refused_before_step(heli, {"elastic_blade": True, "rotor_speed": 30.0, "blade_frequency": 29.0, "Nr": 5, "Nw": 12})
     assert err is not None and err.status >= fmi2Error, "29 rad/s at 30 rad/s rotor speed was accepted"
-    log = heli.log_text()
-    assert "blade_frequency" in log, log
-    floors = [x for x in _numbers(log) if 30.0 < x < 33.0]
-    assert floors, f"the floor (between 30 and 33 rad/s) is not named: {log}"
+    status, category, text = last_message(heli)
+    assert (status, category) == (fmi2Error, "logStatusError"), heli.messages[-1]
+    # the whole message; the floor (1.038/rev = 31.1 rad/s plus the model's 0.1 % margin) is the
+    # run-dependent number in it, bounded by the EI -> 0 limit's argument above
+    m = re.fullmatch(r"fmi2ExitInitializationMode: parameter `blade_frequency` = 29 is out of range: "
+                     r"allowed \[(\d+(?:\.\d+)?), inf\]", text)
+    assert m, text
+    assert 30.0 < float(m.group(1)) < 33.0, text
 
 
 def test_do_step_before_initialization_is_an_error(make_heli):

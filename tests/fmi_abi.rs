@@ -19,29 +19,34 @@ const H: f64 = 0.01;
 #[test]
 fn instantiate_refuses_bad_arguments() {
     let res = resources_uri();
-    // wrong GUID
-    let (c, log) =
-        instantiate_raw(Some("a"), fmi2CoSimulation, Some("{00000000-0000-0000-0000-000000000000}"), Some(&res), true);
-    assert!(c.is_null());
-    let e = log.entries.lock().unwrap().clone();
-    assert!(
-        e.iter().any(|e| e.category == "logStatusError" && e.status == fmi2Error && e.message.contains("GUID")),
-        "{e:?}"
+    // each refusal: exactly one message, fmi2Error in `logStatusError`, the whole text (the
+    // function name once, the argument and the rule), sent to the logger under the given name
+    let refused = |name: Option<&str>, kind, guid: Option<&str>, text: &str| {
+        let (c, log) = instantiate_raw(name, kind, guid, Some(&res), true);
+        assert!(c.is_null(), "{text}");
+        let e = log.entries.lock().unwrap().clone();
+        assert_eq!(e.len(), 1, "{e:?}");
+        let want = (name.unwrap_or("HeliElastic"), fmi2Error, "logStatusError", text);
+        assert_eq!((e[0].instance.as_str(), e[0].status, e[0].category.as_str(), e[0].message.as_str()), want);
+    };
+    let zero = "{00000000-0000-0000-0000-000000000000}";
+    refused(
+        Some("a"),
+        fmi2CoSimulation,
+        Some(zero),
+        &format!(
+            "fmi2Instantiate: fmuGUID `{zero}` is not the GUID of HeliElastic, `{GUID}` (modelDescription.xml and binary differ)"
+        ),
     );
-    // Model Exchange
-    let (c, log) = instantiate_raw(Some("a"), fmi2ModelExchange, Some(GUID), Some(&res), true);
-    assert!(c.is_null());
-    assert!(log.entries.lock().unwrap().iter().any(|e| e.message.contains("Co-Simulation")));
-    // blank and NULL name
-    let (c, log) = instantiate_raw(Some("  "), fmi2CoSimulation, Some(GUID), Some(&res), true);
-    assert!(c.is_null());
-    assert!(log.entries.lock().unwrap().iter().any(|e| e.message.contains("blank")));
-    let (c, log) = instantiate_raw(None, fmi2CoSimulation, Some(GUID), Some(&res), true);
-    assert!(c.is_null());
-    assert!(log.entries.lock().unwrap().iter().any(|e| e.message.contains("NULL")));
-    // NULL GUID
-    let (c, _) = instantiate_raw(Some("a"), fmi2CoSimulation, None, Some(&res), true);
-    assert!(c.is_null());
+    refused(
+        Some("a"),
+        fmi2ModelExchange,
+        Some(GUID),
+        "fmi2Instantiate: fmuType = 0 is not supported: HeliElastic is a Co-Simulation FMU only (fmi2CoSimulation = 1)",
+    );
+    refused(Some("  "), fmi2CoSimulation, Some(GUID), "fmi2Instantiate: instanceName is blank");
+    refused(None, fmi2CoSimulation, Some(GUID), "fmi2Instantiate: instanceName is NULL");
+    refused(Some("a"), fmi2CoSimulation, None, "fmi2Instantiate: fmuGUID is NULL");
     // no logger
     let (c, _) = instantiate_raw(Some("a"), fmi2CoSimulation, Some(GUID), Some(&res), false);
     assert!(c.is_null());
@@ -76,17 +81,21 @@ fn state_machine_refuses_wrong_order() {
     let y = vr("u");
     // instantiated: no step, no exit, no terminate, no get
     assert_eq!(f.step(0.0, H), fmi2Error);
-    f.assert_logged("logStatusError", &["fmi2DoStep: not allowed in the state", "instantiated"]);
+    f.assert_logged(
+        fmi2Error,
+        "logStatusError",
+        "fmi2DoStep: not allowed in the state `instantiated` (allowed in: step complete; FMI 2.0 section 4.2.4)",
+    );
     assert_eq!(f.exit(), fmi2Error);
-    f.assert_logged("logStatusError", &["fmi2ExitInitializationMode: not allowed in the state"]);
+    f.assert_logged(fmi2Error, "logStatusError", "fmi2ExitInitializationMode: not allowed in the state `instantiated` (allowed in: initialization mode; FMI 2.0 section 4.2.4)");
     assert_eq!(unsafe { fmi2Terminate(f.c) }, fmi2Error);
     assert_eq!(f.get_reals(&[y]).0, fmi2Error);
-    f.assert_logged("logStatusError", &["fmi2GetReal: not allowed in the state"]);
+    f.assert_logged(fmi2Error, "logStatusError", "fmi2GetReal: not allowed in the state `instantiated` (allowed in: initialization mode, step complete, step failed, terminated, error; FMI 2.0 section 4.2.4)");
     // initialization mode: no setup, no second enter, no step
     assert_eq!(f.setup(0.0), fmi2OK);
     assert_eq!(f.enter(), fmi2OK);
     assert_eq!(f.setup(0.0), fmi2Error);
-    f.assert_logged("logStatusError", &["fmi2SetupExperiment: not allowed in the state", "initialization mode"]);
+    f.assert_logged(fmi2Error, "logStatusError", "fmi2SetupExperiment: not allowed in the state `initialization mode` (allowed in: instantiated; FMI 2.0 section 4.2.4)");
     assert_eq!(f.enter(), fmi2Error);
     assert_eq!(f.step(0.0, H), fmi2Error);
     // a provisional model answers outputs in initialization mode
@@ -97,7 +106,11 @@ fn state_machine_refuses_wrong_order() {
     // step mode
     assert_eq!(f.enter(), fmi2Error);
     assert_eq!(f.step(0.5, H), fmi2Error); // wrong communication point
-    f.assert_logged("logStatusError", &["currentCommunicationPoint = 0.5", "not the time of the FMU"]);
+    f.assert_logged(
+        fmi2Error,
+        "logStatusError",
+        "fmi2DoStep: currentCommunicationPoint = 0.5 is not the time of the FMU, 0",
+    );
     assert_eq!(f.step(0.0, 0.0), fmi2Error);
     assert_eq!(f.step(0.0, f64::NAN), fmi2Error);
     assert_eq!(f.step(0.0, H), fmi2OK);
@@ -111,7 +124,11 @@ fn state_machine_refuses_wrong_order() {
     let mut st = 0;
     assert_eq!(unsafe { fmi2GetStatus(f.c, fmi2DoStepStatus, &mut st) }, fmi2Error);
     assert_eq!(unsafe { fmi2CancelStep(f.c) }, fmi2Error);
-    f.assert_logged("logStatusError", &["fmi2CancelStep", "not supported"]);
+    f.assert_logged(
+        fmi2Error,
+        "logStatusError",
+        "fmi2CancelStep: not supported (canRunAsynchronuously=\"false\": there is no step in progress to cancel)",
+    );
     // unsupported functions
     let mut d = 0.0;
     let (k, u) = (vr("collective_delta"), vr("u"));
@@ -123,7 +140,11 @@ fn state_machine_refuses_wrong_order() {
     // terminated: outputs readable, no step
     assert_eq!(unsafe { fmi2Terminate(f.c) }, fmi2OK);
     assert_eq!(f.step(2.0 * H, H), fmi2Error);
-    f.assert_logged("logStatusError", &["fmi2DoStep: not allowed in the state", "terminated"]);
+    f.assert_logged(
+        fmi2Error,
+        "logStatusError",
+        "fmi2DoStep: not allowed in the state `terminated` (allowed in: step complete; FMI 2.0 section 4.2.4)",
+    );
     assert!(f.get_real("u").is_finite());
     assert_eq!(unsafe { fmi2Reset(f.c) }, fmi2OK);
     assert_eq!(f.step(0.0, H), fmi2Error);
@@ -132,7 +153,7 @@ fn state_machine_refuses_wrong_order() {
     assert_eq!(f.set_string(vr("aircraft_file"), "no%such.json"), fmi2OK);
     assert_eq!(f.enter(), fmi2OK);
     assert_eq!(f.exit(), fmi2Error);
-    f.assert_logged("logStatusError", &["aircraft_file `no%%such.json`"]);
+    f.assert_logged(fmi2Error, "logStatusError", &format!("fmi2ExitInitializationMode: aircraft_file `no%%such.json`: {}/resources/no%%such.json: No such file or directory (os error 2)", env!("CARGO_MANIFEST_DIR")));
     assert!(f.messages().iter().all(|e| !e.message.replace("%%", "").contains('%')), "{}", f.log_text());
 }
 
@@ -144,7 +165,11 @@ fn stop_time_is_enforced() {
     assert_eq!(f.exit(), fmi2OK, "{}", f.log_text());
     assert_eq!(f.step(0.0, 0.02), fmi2OK, "{}", f.log_text());
     assert_eq!(f.step(0.02, 0.01), fmi2Error);
-    f.assert_logged("logStatusError", &["stopTime"]);
+    f.assert_logged(
+        fmi2Error,
+        "logStatusError",
+        "fmi2DoStep: the step to 0.03 goes beyond the stopTime 0.02 set by fmi2SetupExperiment",
+    );
 }
 
 #[test]
@@ -154,14 +179,14 @@ fn null_pointers_are_refused() {
     let x = 0.0;
     let r = vr("u");
     assert_eq!(unsafe { fmi2GetReal(f.c, std::ptr::null(), 1, &mut 0.0) }, fmi2Error);
-    f.assert_logged("logStatusError", &["fmi2GetReal", "`vr` is NULL"]);
+    f.assert_logged(fmi2Error, "logStatusError", "fmi2GetReal: the argument `vr` is NULL");
     assert_eq!(unsafe { fmi2GetReal(f.c, &r, 1, std::ptr::null_mut()) }, fmi2Error);
-    f.assert_logged("logStatusError", &["`value` is NULL"]);
+    f.assert_logged(fmi2Error, "logStatusError", "fmi2GetReal: the argument `value` is NULL");
     assert_eq!(unsafe { fmi2SetReal(f.c, std::ptr::null(), 1, &x) }, fmi2Error);
     assert_eq!(unsafe { fmi2GetReal(f.c, std::ptr::null(), 0, std::ptr::null_mut()) }, fmi2OK);
     assert_eq!(unsafe { fmi2GetFMUstate(f.c, std::ptr::null_mut()) }, fmi2Error);
     assert_eq!(unsafe { fmi2SetFMUstate(f.c, std::ptr::null_mut()) }, fmi2Error);
-    f.assert_logged("logStatusError", &["fmi2SetFMUstate", "`FMUstate` is NULL"]);
+    f.assert_logged(fmi2Error, "logStatusError", "fmi2SetFMUstate: the argument `FMUstate` is NULL");
     let p: fmi2String = std::ptr::null();
     let s = vr("aircraft_file");
     assert_eq!(unsafe { fmi2SetString(f.c, &s, 1, &p) }, fmi2Error);
@@ -171,9 +196,13 @@ fn null_pointers_are_refused() {
     assert_eq!(unsafe { fmi2Reset(std::ptr::null_mut()) }, fmi2Error);
     // unknown value reference and wrong type
     assert_eq!(f.get_reals(&[9999]).0, fmi2Error);
-    f.assert_logged("logStatusError", &["unknown value reference 9999"]);
+    f.assert_logged(fmi2Error, "logStatusError", "fmi2GetReal: unknown value reference 9999");
     assert_eq!(f.get_reals(&[vr("Nr")]).0, fmi2Error);
-    f.assert_logged("logStatusError", &["`Nr`", "Integer"]);
+    f.assert_logged(
+        fmi2Error,
+        "logStatusError",
+        "fmi2GetReal: value reference 3 is `Nr`, an Integer variable, not Real",
+    );
     // the hidden test variable does not exist without HELIELASTIC_TEST_PANIC=1
     if std::env::var("HELIELASTIC_TEST_PANIC").is_err() {
         assert_eq!(f.set_integer(TEST_PANIC_VR, 1), fmi2Error);
@@ -202,12 +231,12 @@ fn debug_logging_filters_categories() {
     assert_eq!(unsafe { fmi2SetDebugLogging(f.c, fmi2True, 0, std::ptr::null()) }, fmi2OK);
     f.clear_log();
     let _ = f.get_reals(&[vr("mass")]);
-    f.assert_logged("logAll", &["fmi2GetReal"]);
+    f.assert_logged(fmi2OK, "logAll", "fmi2GetReal");
     // unknown category
     let bad = std::ffi::CString::new("logNope").unwrap();
     let cats = [bad.as_ptr()];
     assert_eq!(unsafe { fmi2SetDebugLogging(f.c, fmi2True, 1, cats.as_ptr()) }, fmi2Error);
-    f.assert_logged("logStatusError", &["logNope"]);
+    f.assert_logged(fmi2Error, "logStatusError", "fmi2SetDebugLogging: unknown log category `logNope`; the categories are logEvents, logStatusWarning, logStatusDiscard, logStatusError, logStatusFatal, logAll");
     // all off: only errors
     assert_eq!(unsafe { fmi2SetDebugLogging(f.c, fmi2False, 0, std::ptr::null()) }, fmi2OK);
     f.clear_log();
@@ -245,7 +274,7 @@ fn resource_uri_forms() {
     // a URI that names no local directory: the relative aircraft file cannot be found
     let f = Fmu::with_resources("uri", "http://example.com/resources");
     assert_eq!(init_untrimmed(&f), fmi2Error);
-    f.assert_logged("logStatusError", &["aircraft_file", "uh60a.json", "not a file: URI"]);
+    f.assert_logged(fmi2Error, "logStatusError", "fmi2ExitInitializationMode: aircraft_file `uh60a.json` is a relative path but the resources directory is unknown: fmuResourceLocation `http://example.com/resources` is not a file: URI");
     // ... but an absolute aircraft_file is used as is
     let f = Fmu::with_resources("uri", "http://example.com/resources");
     assert_eq!(f.set_string(vr("aircraft_file"), &format!("{dir}/uh60a.json")), fmi2OK);
@@ -254,7 +283,7 @@ fn resource_uri_forms() {
     let f = Fmu::new("uri");
     assert_eq!(f.set_string(vr("aircraft_file"), "nope.json"), fmi2OK);
     assert_eq!(init_untrimmed(&f), fmi2Error);
-    f.assert_logged("logStatusError", &["nope.json"]);
+    f.assert_logged(fmi2Error, "logStatusError", &format!("fmi2ExitInitializationMode: aircraft_file `nope.json`: {}/resources/nope.json: No such file or directory (os error 2)", env!("CARGO_MANIFEST_DIR")));
 }
 
 #[test]
@@ -285,25 +314,33 @@ fn non_finite_values_are_refused_naming_the_variable() {
     assert_eq!(f.set_real(vr("mass"), f64::INFINITY), fmi2OK);
     assert_eq!(f.get_integer_after_enter("Nr"), 10);
     assert_eq!(f.exit(), fmi2Error);
-    f.assert_logged("logStatusError", &["fmi2ExitInitializationMode", "`mass`", "not a finite number"]);
+    f.assert_logged(
+        fmi2Error,
+        "logStatusError",
+        "fmi2ExitInitializationMode: variable `mass` = inf is not a finite number",
+    );
     // still in initialization mode: fix it and go on
     assert_eq!(f.set_real(vr("mass"), 7000.0), fmi2OK);
     f.init_from_enter();
     assert_eq!(f.set_real(vr("collective_delta"), f64::NAN), fmi2Error);
-    f.assert_logged("logStatusError", &["`collective_delta`", "NaN"]);
+    f.assert_logged(
+        fmi2Error,
+        "logStatusError",
+        "fmi2SetReal: variable `collective_delta` = NaN is not a finite number",
+    );
     assert_eq!(f.get_real("collective_delta"), 0.0);
     // a refused batch changes nothing
     let vrs = [vr("lateral_delta"), vr("wind_north")];
     let xs = [1.0, f64::NEG_INFINITY];
     assert_eq!(unsafe { fmi2SetReal(f.c, vrs.as_ptr(), 2, xs.as_ptr()) }, fmi2Error);
-    f.assert_logged("logStatusError", &["`wind_north`"]);
+    f.assert_logged(fmi2Error, "logStatusError", "fmi2SetReal: variable `wind_north` = -inf is not a finite number");
     assert_eq!(f.get_real("lateral_delta"), 0.0);
     // fixed parameters cannot be set after initialization, outputs never
     assert_eq!(f.set_real(vr("mass"), 8000.0), fmi2Error);
-    f.assert_logged("logStatusError", &["`mass` is a fixed parameter"]);
+    f.assert_logged(fmi2Error, "logStatusError", "fmi2SetReal: `mass` is a fixed parameter; it can only be set before fmi2ExitInitializationMode (FMI 2.0 section 2.2.7)");
     assert_eq!(f.set_integer(vr("Nr"), 12), fmi2Error);
     assert_eq!(f.set_real(vr("u"), 1.0), fmi2Error);
-    f.assert_logged("logStatusError", &["`u` is an output"]);
+    f.assert_logged(fmi2Error, "logStatusError", "fmi2SetReal: `u` is an output and cannot be set");
     // the instance is still usable
     assert_eq!(f.set_real(vr("collective_delta"), 1.0), fmi2OK);
     f.run(0.0, H, 3);
@@ -328,7 +365,11 @@ fn out_of_range_parameters_are_refused_at_exit_initialization_mode() {
         assert_eq!(f.setup(0.0), fmi2OK);
         assert_eq!(f.enter(), fmi2OK);
         assert_eq!(f.exit(), fmi2Error, "{name}");
-        f.assert_logged("logStatusError", &["fmi2ExitInitializationMode", &format!("`{name}`"), range]);
+        f.assert_logged(
+            fmi2Error,
+            "logStatusError",
+            &format!("fmi2ExitInitializationMode: parameter `{name}` = {value} is out of range: allowed {range}"),
+        );
         // still in initialization mode: fix it and go on
         assert_eq!(f.set_integer(vr(name), 1.max(value + 1).min(10)), fmi2OK);
     }
@@ -337,13 +378,21 @@ fn out_of_range_parameters_are_refused_at_exit_initialization_mode() {
     assert_eq!(f.setup(0.0), fmi2OK);
     assert_eq!(f.enter(), fmi2OK);
     assert_eq!(f.exit(), fmi2Error);
-    f.assert_logged("logStatusError", &["`mass`", "[1000, 20000]"]);
+    f.assert_logged(
+        fmi2Error,
+        "logStatusError",
+        "fmi2ExitInitializationMode: parameter `mass` = 500 is out of range: allowed [1000, 20000]",
+    );
     // an output request in initialization mode reports the same error
     assert_eq!(f.get_reals(&[vr("u")]).0, fmi2Error);
     // `integrator` must name a scheme: refused when set, the start value kept
     let f = Fmu::new("range");
     assert_eq!(f.set_integer(vr("integrator"), 3), fmi2Error);
-    f.assert_logged("logStatusError", &["fmi2SetInteger", "`integrator`", "[0, 2]"]);
+    f.assert_logged(
+        fmi2Error,
+        "logStatusError",
+        "fmi2SetInteger: parameter `integrator` = 3 is out of range: allowed [0, 2]",
+    );
     assert_eq!(f.get_integer_after_enter("integrator"), 0);
 }
 
@@ -424,7 +473,7 @@ fn panic_injection_child() {
     let before = f.outputs();
     assert_eq!(f.set_integer(TEST_PANIC_VR, 1), fmi2OK, "{}", f.log_text());
     assert_eq!(f.step(2.0 * H, H), fmi2Error);
-    f.assert_logged("logStatusError", &["fmi2DoStep", "panic", "test panic injected", "error state"]);
+    f.assert_logged(fmi2Error, "logStatusError", &format!("fmi2DoStep: internal error (panic: test panic injected through value reference {TEST_PANIC_VR:#x} (HELIELASTIC_TEST_PANIC=1)); the instance is now in the error state: call fmi2Reset, fmi2SetFMUstate or fmi2FreeInstance"));
     // error state: no step, outputs still readable, SetFMUstate recovers
     assert_eq!(f.step(2.0 * H, H), fmi2Error);
     assert_eq!(f.set_state(state), fmi2OK, "{}", f.log_text());
@@ -432,7 +481,7 @@ fn panic_injection_child() {
     f.run(2.0 * H, H, 1);
     // a panic inside fmi2SetInteger, recovered by fmi2Reset
     assert_eq!(f.set_integer(TEST_PANIC_VR, 2), fmi2Error);
-    f.assert_logged("logStatusError", &["fmi2SetInteger", "panic"]);
+    f.assert_logged(fmi2Error, "logStatusError", &format!("fmi2SetInteger: internal error (panic: test panic injected through value reference {TEST_PANIC_VR:#x}); the instance is now in the error state: call fmi2Reset, fmi2SetFMUstate or fmi2FreeInstance"));
     assert_eq!(unsafe { fmi2Reset(f.c) }, fmi2OK);
     f.init();
     f.run(0.0, H, 1);
@@ -500,11 +549,20 @@ fn serialized_state_continues_identically_in_a_fresh_instance() {
     assert_eq!(b.serialize(sb), bytes);
     // corrupted or truncated bytes are refused with a message
     assert_eq!(b.deserialize(&bytes[..bytes.len() / 2]).0, fmi2Error);
-    b.assert_logged("logStatusError", &["fmi2DeSerializeFMUstate"]);
+    b.assert_logged_prefix(
+        fmi2Error,
+        "logStatusError",
+        "fmi2DeSerializeFMUstate: serialized FMU state truncated while reading the simulation at byte ",
+        |rest| rest.parse::<usize>().is_ok_and(|n| n < bytes.len() / 2),
+    );
     let mut bad = bytes.clone();
     bad[0] = b'X';
     assert_eq!(b.deserialize(&bad).0, fmi2Error);
-    b.assert_logged("logStatusError", &["magic"]);
+    b.assert_logged(
+        fmi2Error,
+        "logStatusError",
+        "fmi2DeSerializeFMUstate: not a serialized HeliElastic FMU state (bad magic number)",
+    );
     b.free_state(sb);
     a.free_state(s);
 }
@@ -536,7 +594,7 @@ fn failed_step_returns_discard_and_the_instance_recovers() {
     assert_eq!(f.set_real(vr("wind_down"), 1e12), fmi2OK);
     let before = f.outputs();
     assert_eq!(f.step(2.0 * H, H), fmi2Discard, "{}", f.log_text());
-    f.assert_logged("logStatusDiscard", &["fmi2DoStep", "failed and was not done"]);
+    f.assert_logged_prefix(fmi2Discard, "logStatusDiscard", "fmi2DoStep: step from t = 0.02 to 0.03 failed and was not done: integration: non-finite state derivative at t = ", |rest| rest.parse::<f64>().is_ok_and(|t| (0.02..=0.03).contains(&t)));
     // the state is the one before the step, the outputs are finite
     assert!(same_bits(&[f.outputs()], &[before]));
     let mut t = -1.0;
@@ -545,7 +603,11 @@ fn failed_step_returns_discard_and_the_instance_recovers() {
     // step failed: no further step and no input changes; fmi2SetFMUstate brings back the step
     // mode and the saved inputs, and the run continues exactly as without the failure
     assert_eq!(f.step(2.0 * H, H), fmi2Error);
-    f.assert_logged("logStatusError", &["fmi2DoStep: not allowed in the state", "step failed"]);
+    f.assert_logged(
+        fmi2Error,
+        "logStatusError",
+        "fmi2DoStep: not allowed in the state `step failed` (allowed in: step complete; FMI 2.0 section 4.2.4)",
+    );
     assert_eq!(f.set_state(s), fmi2OK, "{}", f.log_text());
     assert_eq!(f.get_real("wind_down"), 0.0);
     assert!(same_bits(&reference, &f.run(2.0 * H, H, 3)));
@@ -625,7 +687,11 @@ fn tolerance_goes_to_the_integrator_parameters() {
     assert_eq!(unsafe { fmi2SetupExperiment(f.c, fmi2True, 1.0, 0.0, fmi2False, 0.0) }, fmi2OK);
     assert_eq!(f.enter(), fmi2OK);
     assert_eq!(f.exit(), fmi2Error); // rel_tol = 1 is out of the library's range
-    f.assert_logged("logStatusError", &["rel_tol"]);
+    f.assert_logged(
+        fmi2Error,
+        "logStatusError",
+        "fmi2ExitInitializationMode: parameter `rel_tol` = 1 is out of range: allowed [0.000000000001, 0.01]",
+    );
     assert_eq!(unsafe { fmi2Reset(f.c) }, fmi2OK);
     assert_eq!(unsafe { fmi2SetupExperiment(f.c, fmi2True, -1.0, 0.0, fmi2False, 0.0) }, fmi2Error);
 }

@@ -632,9 +632,11 @@ fn blade_frequency_below_the_floor_is_refused_naming_it() {
     match Helicopter::new(&p, &aircraft()) {
         Err(e @ helielastic::vocabulary::ModelError::ParameterOutOfRange { name: "blade_frequency", min, .. }) => {
             assert!(min > 30.0 && min < 33.0, "floor {min}");
-            let msg = e.to_string();
-            eprintln!("{msg}");
-            assert!(msg.contains("blade_frequency") && msg.contains(&format!("{min}")), "{msg}");
+            // the whole message: the parameter, the value, the floor and no upper bound
+            assert_eq!(
+                e.to_string(),
+                format!("parameter `blade_frequency` = 29 is out of range: allowed [{min}, inf]")
+            );
         }
         other => panic!("expected the floor error, got {other:?}"),
     }

@@ -151,12 +151,20 @@ mod tests {
     }
     #[test]
     fn sc1095_lift_slope_is_near_thin_airfoil_theory() {
-        // thin-airfoil theory 2π/rad corrected by Prandtl-Glauert 1/√(1−M²): the tables give
-        // about 5.7-6.2 /rad at M = 0.3 (GenHel's SC1095); accept 5-7.5.
+        // thin-airfoil theory's 2π/rad with Prandtl-Glauert's 1/√(1−M²) is the inviscid value;
+        // real sections reach 85-100 % of it below the critical Mach number (the boundary layer
+        // decambers them: Abbott & von Doenhoff's measured slopes are 0.9-0.97 of 2π)
         let af = sc1095();
         let d = 4f64.to_radians();
-        let slope = (af.coefficients(d, 0.3).0 - af.coefficients(-0.0, 0.3).0) / d;
-        assert!(slope > 5.0 && slope < 7.5, "slope {slope}");
+        for m in [0.1, 0.3, 0.5, 0.6] {
+            let slope = (af.coefficients(d, m).0 - af.coefficients(-0.0, m).0) / d;
+            let thin = 2.0 * PI / (1.0 - m * m).sqrt();
+            assert!(
+                (0.85..=1.0).contains(&(slope / thin)),
+                "M {m}: slope {slope} /rad, {} of thin-airfoil theory",
+                slope / thin
+            );
+        }
     }
     #[test]
     fn merged_grid_holds_both_tables_at_their_nodes() {

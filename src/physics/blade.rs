@@ -955,8 +955,14 @@ mod tests {
             Err(e @ BladeError::BelowFloor { requested, floor: f }) => {
                 assert_eq!(requested, 1.01 * om);
                 assert_eq!(f, floor);
-                let msg = e.to_string();
-                assert!(msg.contains(&format!("{floor:.4} rad/s")), "{msg}");
+                assert_eq!(
+                    e.to_string(),
+                    format!(
+                        "requested first flap frequency {:.4} rad/s is below the floor {floor:.4} rad/s of the clamped \
+                         elastic blade (EI -> 0, tension only); use a target above {floor:.4} rad/s or the rigid articulated blade",
+                        1.01 * om
+                    )
+                );
             }
             other => panic!("expected BelowFloor, got {other:?}"),
         }
@@ -964,11 +970,17 @@ mod tests {
         let m = elastic_mode(&s, om, floor * 1.002, DEFAULT_ELEMENTS).unwrap();
         assert!(rel(m.omega, floor * 1.002) < 1e-6);
         // Nonsense inputs are named.
-        for (t, o) in [(f64::NAN, om), (0.0, om), (-5.0, om), (f64::INFINITY, om), (40.0, f64::NAN), (40.0, -1.0)] {
+        let (t_bad, o_bad) = ("target_omega", "rotor_speed");
+        for (t, o, bad) in [
+            (f64::NAN, om, t_bad),
+            (0.0, om, t_bad),
+            (-5.0, om, t_bad),
+            (f64::INFINITY, om, t_bad),
+            (40.0, f64::NAN, o_bad),
+            (40.0, -1.0, o_bad),
+        ] {
             match elastic_mode(&s, o, t, DEFAULT_ELEMENTS) {
-                Err(BladeError::InvalidParameter { name, .. }) => {
-                    assert!(name == "target_omega" || name == "rotor_speed")
-                }
+                Err(BladeError::InvalidParameter { name, .. }) => assert_eq!(name, bad, "target {t}, rotor speed {o}"),
                 other => panic!("expected InvalidParameter, got {other:?}"),
             }
         }

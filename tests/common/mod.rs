@@ -131,10 +131,32 @@ impl Fmu {
         self.messages().iter().map(|e| format!("[{}] {}\n", e.category, e.message)).collect()
     }
 
-    /// Asserts that some message with `category` contains every one of `parts`.
-    pub fn assert_logged(&self, category: &str, parts: &[&str]) {
-        let ok = self.messages().iter().any(|e| e.category == category && parts.iter().all(|p| e.message.contains(p)));
-        assert!(ok, "no `{category}` message containing {parts:?}; log:\n{}", self.log_text());
+    /// Asserts that the last message logged is exactly `(status, category, text)`: the whole
+    /// text, not a part of it.
+    #[track_caller]
+    pub fn assert_logged(&self, status: c_int, category: &str, text: &str) {
+        let m = self.messages();
+        let last = m.last().unwrap_or_else(|| panic!("nothing logged, expected `{text}`"));
+        assert_eq!(
+            (last.status, last.category.as_str(), last.message.as_str()),
+            (status, category, text),
+            "log:\n{}",
+            self.log_text()
+        );
+    }
+
+    /// As `assert_logged` for a message that ends in a run-dependent number: the text starts
+    /// with `prefix` and `rest(what follows)` holds.
+    #[track_caller]
+    pub fn assert_logged_prefix(&self, status: c_int, category: &str, prefix: &str, rest: impl Fn(&str) -> bool) {
+        let m = self.messages();
+        let last = m.last().unwrap_or_else(|| panic!("nothing logged, expected `{prefix}...`"));
+        assert_eq!((last.status, last.category.as_str()), (status, category), "log:\n{}", self.log_text());
+        let tail = last
+            .message
+            .strip_prefix(prefix)
+            .unwrap_or_else(|| panic!("`{}` does not start with `{prefix}`", last.message));
+        assert!(rest(tail), "`{}`: `{tail}` is not the expected number", last.message);
     }
 
     pub fn setup(&self, start: f64) -> fmi2Status {
