@@ -665,3 +665,37 @@ fn gradient_descent_trim_agrees_with_newton_at_hover() {
     }
     assert!((n.state[7] - g.state[7]).abs() < 1e-4 && (n.state[6] - g.state[6]).abs() < 1e-4);
 }
+
+// ------------------------------------------------------------------ the aircraft data file's checks
+
+/// A user's aircraft file with a typo is refused, naming what is inconsistent (the bundled
+/// file, changed in one field at a time; each case at the boundary of its rule).
+#[test]
+fn inconsistent_aircraft_files_are_refused_naming_the_rule() {
+    use helielastic::physics::aircraft::{Aircraft, UH60A_JSON};
+    use serde_json::{json, Value};
+    let edited = |edit: &dyn Fn(&mut Value)| {
+        let mut v: Value = serde_json::from_str(UH60A_JSON).unwrap();
+        edit(&mut v);
+        Aircraft::from_json(&v.to_string())
+    };
+    let blade = "blade_structure: r_m must have one more entry than the property lists";
+    let rotor = "main_rotor: radius, root cut-out, tip loss or blade count inconsistent";
+    let pop = |list: &'static str| {
+        move |v: &mut Value| {
+            v["blade_structure"][list].as_array_mut().unwrap().pop();
+        }
+    };
+    assert_eq!(edited(&pop("mass_per_length_kg_per_m")).unwrap_err(), blade);
+    assert_eq!(edited(&pop("ei_flap_n_m2")).unwrap_err(), blade);
+    assert_eq!(edited(&|v| v["main_rotor"]["radius_m"] = json!(-1.0)).unwrap_err(), rotor);
+    // the root cut-out must lie inside the tip-loss radius B·R: at B·R exactly it does not
+    let r = |v: &Value| v["main_rotor"]["radius_m"].as_f64().unwrap() * v["main_rotor"]["tip_loss_b"].as_f64().unwrap();
+    assert_eq!(edited(&|v| v["main_rotor"]["root_cutout_m"] = json!(r(v))).unwrap_err(), rotor);
+    assert!(edited(&|v| v["main_rotor"]["root_cutout_m"] = json!(0.99 * r(v))).is_ok());
+    // at least two blades
+    assert_eq!(edited(&|v| v["main_rotor"]["blades"] = json!(1)).unwrap_err(), rotor);
+    assert!(edited(&|v| v["main_rotor"]["blades"] = json!(2)).is_ok());
+    assert_eq!(edited(&|v| v["mass"]["mass_kg"] = json!(0.0)).unwrap_err(), "mass.mass_kg must be positive");
+    assert!(edited(&|_| ()).is_ok());
+}
