@@ -699,3 +699,36 @@ fn inconsistent_aircraft_files_are_refused_naming_the_rule() {
     assert_eq!(edited(&|v| v["mass"]["mass_kg"] = json!(0.0)).unwrap_err(), "mass.mass_kg must be positive");
     assert!(edited(&|_| ()).is_ok());
 }
+
+// ------------------------------------------------------------------ Newton-Euler of the parts
+
+/// docs/model.md §9: the body accelerations are Newton-Euler of the loads about the CG, the
+/// main rotor's hub loads plus the tail rotor's times the fin blockage (force and moment alike,
+/// §6) plus the airframe's, with gravity and the rotating-frame terms −ω×v, −ω×Iω. Off trim
+/// (rates and a sideslip added) so that every term is non-zero.
+#[test]
+fn body_accelerations_are_newton_euler_of_the_parts_loads() {
+    let h = heli(&params(Some(46.39)));
+    let t = trim_level(&h, 40.0);
+    let mut x = t.state;
+    x[1] += 2.0;
+    x[3] += 0.05;
+    x[4] -= 0.03;
+    x[5] += 0.02;
+    let e = eval(&h, &x, &t.sticks);
+    let (ft, mt) = h.tail.body_loads(&e.tail);
+    assert!(ft.norm() > 1e3 && mt.norm() > 1e3, "the tail rotor carries load: {ft} {mt}");
+    let force = e.main_force_body + ft * h.fin_blockage + e.airframe.force;
+    let moment = e.main_moment_body + mt * h.fin_blockage + e.airframe.moment;
+    let (v, w) = (Vector3::new(x[0], x[1], x[2]), Vector3::new(x[3], x[4], x[5]));
+    let (phi, theta) = (x[ix::PHI], x[ix::PHI + 1]);
+    let g = Vector3::new(-theta.sin(), phi.sin() * theta.cos(), phi.cos() * theta.cos()) * 9.80665;
+    let acc = force / h.mass + g - w.cross(&v);
+    let wdot = h.inertia_inv * (moment - w.cross(&(h.inertia * w)));
+    for k in 0..3 {
+        // the same sums in another order: roundoff of the largest term (loads ~1e5 N, 1e5 N m)
+        let (a_tol, w_tol) = (1e-12 * force.norm() / h.mass, 1e-12 * (h.inertia_inv * moment).norm());
+        assert!((e.dx[k] - acc[k]).abs() <= a_tol, "acceleration {k}: {} vs {}", e.dx[k], acc[k]);
+        assert!((e.dx[3 + k] - wdot[k]).abs() <= w_tol, "angular acceleration {k}: {} vs {}", e.dx[3 + k], wdot[k]);
+    }
+}

@@ -197,6 +197,22 @@ mod tests {
         }
     }
     #[test]
+    fn linear_airfoil_stalls_without_a_lift_jump_or_a_drag_drop_and_is_a_flat_plate_at_90_degrees() {
+        // a section whose attached-flow drag polynomial at stall (0.026) exceeds the flat
+        // plate's 2 sin²α there (0.020): separation cannot lower the drag, so the post-stall
+        // drag starts from the polynomial's value; lift is continuous (a·α_s = cl_max); at 90°
+        // the plate's normal force 2 sin α is all drag, CD = 2 (Hoerner's 2-D plate 1.98-2.0)
+        let (a, cl_max, d0, d1, d2) = (6.0, 0.6, 0.02, 0.01, 0.5);
+        let stall = cl_max / a;
+        let eps = 1e-9; // the coefficients' slopes are O(1-10) per rad: jumps > 1e-7 are not continuity
+        let (cl_below, cd_below) = Airfoil::linear_coefficients(a, cl_max, d0, d1, d2, stall - eps);
+        let (cl_above, cd_above) = Airfoil::linear_coefficients(a, cl_max, d0, d1, d2, stall + eps);
+        assert!((cl_above - cl_below).abs() < 1e-7, "lift {cl_below} -> {cl_above}");
+        assert!(cd_above >= cd_below - 1e-7, "drag {cd_below} -> {cd_above}");
+        let (cl90, cd90) = Airfoil::linear_coefficients(a, cl_max, d0, d1, d2, PI / 2.0);
+        assert!(cl90.abs() < 1e-12 && (cd90 - 2.0).abs() < 1e-12, "90°: cl {cl90} cd {cd90}");
+    }
+    #[test]
     fn wrap() {
         assert!((wrap_pi(3.0 * PI) - PI).abs() < 1e-12 || (wrap_pi(3.0 * PI) + PI).abs() < 1e-12);
         assert!((wrap_pi(-0.5 - 2.0 * PI) + 0.5).abs() < 1e-12);

@@ -238,6 +238,36 @@ mod tests {
     }
 
     #[test]
+    fn rotor_wash_factors_are_genhels_tables() {
+        // data/reference/uh60a_genhel_rotorwash_interaction.csv (J-GenHel's EK tables): the
+        // normal-wash factors of the fuselage (FKZWFT) and the stabilator (FKZH1T) at every
+        // node (a1f, χ), exactly as printed; bilinear between the a1f rows; clamped beyond them
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("data/reference/uh60a_genhel_rotorwash_interaction.csv");
+        let text = std::fs::read_to_string(path).expect("read the rotor-wash tables");
+        let af = airframe(true, true, true);
+        let mut n = 0;
+        for line in text.lines().filter(|l| l.starts_with("FKZ")) {
+            let f: Vec<&str> = line.split(',').collect();
+            let w = if f[0] == "FKZWFT" { &af.wash_fus } else { &af.wash_stab };
+            let a1f: f64 = f[1].parse().unwrap();
+            for (k, v) in f[2..].iter().enumerate() {
+                let chi = 10.0 * k as f64;
+                let want: f64 = v.parse().unwrap();
+                assert!((w.eval(a1f, chi) - want).abs() < 1e-12, "{} a1f {a1f} χ {chi}: {}", f[0], w.eval(a1f, chi));
+                n += 1;
+            }
+        }
+        assert_eq!(n, 2 * 3 * 11);
+        for w in [&af.wash_fus, &af.wash_stab] {
+            let mid = 0.5 * (w.eval(0.0, 40.0) + w.eval(6.0, 40.0));
+            assert!((w.eval(3.0, 40.0) - mid).abs() < 1e-12);
+            assert_eq!(w.eval(-20.0, 40.0), w.eval(-6.0, 40.0));
+            assert_eq!(w.eval(20.0, 40.0), w.eval(6.0, 40.0));
+        }
+    }
+
+    #[test]
     fn stabilator_schedule_is_genhels() {
         // data/reference/uh60a_genhel_stabilator_schedule_computed.csv (J-GenHel's stabSched.jl at
         // q = 0, a_y = 0), incidence deg against Veq (kt) for collective 30-70 %, printed to 3
