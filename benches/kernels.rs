@@ -8,6 +8,8 @@
 //!   (fmi2Instantiate → fmi2SetupExperiment → fmi2EnterInitializationMode →
 //!   fmi2ExitInitializationMode, then fmi2DoStep timed, a fresh instance every 10 s of flight);
 //! * `trim_newton_100kt`: `trim::trim` with the default method (Newton / Levenberg-Marquardt);
+//! * `elastic_mode_46.39`: `blade::elastic_mode`, the FE flap mode of the UH-60A blade scaled to
+//!   46.39 rad/s (the root search on the stiffness scale), run once when a model is built.
 //! * `newmark_6dof/solve|factor_and_solve`: one Newmark step of the blade modes (6 DOF, the
 //!   trimmed state's load Jacobians in the effective matrix), the matrix factored once, or
 //!   factored again at every step (a new step size), as after every change of the Runge-Kutta
@@ -73,6 +75,14 @@ fn trim_newton(c: &mut Criterion) {
     });
 }
 
+fn elastic_mode(c: &mut Criterion) {
+    use helielastic::physics::{aircraft::Aircraft, blade, helicopter::blade_structure};
+    let s = blade_structure(&Aircraft::uh60a());
+    c.bench_function("elastic_mode_46.39", |b| {
+        b.iter(|| black_box(blade::elastic_mode(black_box(&s), 26.83, 46.39, blade::DEFAULT_ELEMENTS).expect("mode")))
+    });
+}
+
 fn newmark(c: &mut Criterion) {
     let sim = model::trimmed(10, 20, IntegratorKind::NewmarkDormandPrince);
     let mut g = c.benchmark_group("newmark_6dof");
@@ -84,5 +94,5 @@ fn newmark(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, rotor_and_eval, do_step, trim_newton, newmark);
+criterion_group!(benches, rotor_and_eval, do_step, trim_newton, newmark, elastic_mode);
 criterion_main!(benches);

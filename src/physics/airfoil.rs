@@ -151,12 +151,20 @@ mod tests {
     }
     #[test]
     fn sc1095_lift_slope_is_near_thin_airfoil_theory() {
-        // thin-airfoil theory 2π/rad corrected by Prandtl-Glauert 1/√(1−M²): the tables give
-        // about 5.7-6.2 /rad at M = 0.3 (GenHel's SC1095); accept 5-7.5.
+        // thin-airfoil theory's 2π/rad with Prandtl-Glauert's 1/√(1−M²) is the inviscid value;
+        // real sections reach 85-100 % of it below the critical Mach number (the boundary layer
+        // decambers them: Abbott & von Doenhoff's measured slopes are 0.9-0.97 of 2π)
         let af = sc1095();
         let d = 4f64.to_radians();
-        let slope = (af.coefficients(d, 0.3).0 - af.coefficients(-0.0, 0.3).0) / d;
-        assert!(slope > 5.0 && slope < 7.5, "slope {slope}");
+        for m in [0.1, 0.3, 0.5, 0.6] {
+            let slope = (af.coefficients(d, m).0 - af.coefficients(-0.0, m).0) / d;
+            let thin = 2.0 * PI / (1.0 - m * m).sqrt();
+            assert!(
+                (0.85..=1.0).contains(&(slope / thin)),
+                "M {m}: slope {slope} /rad, {} of thin-airfoil theory",
+                slope / thin
+            );
+        }
     }
     #[test]
     fn merged_grid_holds_both_tables_at_their_nodes() {
@@ -187,6 +195,22 @@ mod tests {
             let (cl, cd) = af.coefficients(k as f64 * 5f64.to_radians(), 0.2);
             assert!(cl.abs() < 2.0 && (0.0..2.5).contains(&cd), "alpha {} cl {cl} cd {cd}", k * 5);
         }
+    }
+    #[test]
+    fn linear_airfoil_stalls_without_a_lift_jump_or_a_drag_drop_and_is_a_flat_plate_at_90_degrees() {
+        // a section whose attached-flow drag polynomial at stall (0.026) exceeds the flat
+        // plate's 2 sin²α there (0.020): separation cannot lower the drag, so the post-stall
+        // drag starts from the polynomial's value; lift is continuous (a·α_s = cl_max); at 90°
+        // the plate's normal force 2 sin α is all drag, CD = 2 (Hoerner's 2-D plate 1.98-2.0)
+        let (a, cl_max, d0, d1, d2) = (6.0, 0.6, 0.02, 0.01, 0.5);
+        let stall = cl_max / a;
+        let eps = 1e-9; // the coefficients' slopes are O(1-10) per rad: jumps > 1e-7 are not continuity
+        let (cl_below, cd_below) = Airfoil::linear_coefficients(a, cl_max, d0, d1, d2, stall - eps);
+        let (cl_above, cd_above) = Airfoil::linear_coefficients(a, cl_max, d0, d1, d2, stall + eps);
+        assert!((cl_above - cl_below).abs() < 1e-7, "lift {cl_below} -> {cl_above}");
+        assert!(cd_above >= cd_below - 1e-7, "drag {cd_below} -> {cd_above}");
+        let (cl90, cd90) = Airfoil::linear_coefficients(a, cl_max, d0, d1, d2, PI / 2.0);
+        assert!(cl90.abs() < 1e-12 && (cd90 - 2.0).abs() < 1e-12, "90°: cl {cl90} cd {cd90}");
     }
     #[test]
     fn wrap() {

@@ -955,8 +955,14 @@ mod tests {
             Err(e @ BladeError::BelowFloor { requested, floor: f }) => {
                 assert_eq!(requested, 1.01 * om);
                 assert_eq!(f, floor);
-                let msg = e.to_string();
-                assert!(msg.contains(&format!("{floor:.4} rad/s")), "{msg}");
+                assert_eq!(
+                    e.to_string(),
+                    format!(
+                        "requested first flap frequency {:.4} rad/s is below the floor {floor:.4} rad/s of the clamped \
+                         elastic blade (EI -> 0, tension only); use a target above {floor:.4} rad/s or the rigid articulated blade",
+                        1.01 * om
+                    )
+                );
             }
             other => panic!("expected BelowFloor, got {other:?}"),
         }
@@ -964,28 +970,22 @@ mod tests {
         let m = elastic_mode(&s, om, floor * 1.002, DEFAULT_ELEMENTS).unwrap();
         assert!(rel(m.omega, floor * 1.002) < 1e-6);
         // Nonsense inputs are named.
-        for (t, o) in [(f64::NAN, om), (0.0, om), (-5.0, om), (f64::INFINITY, om), (40.0, f64::NAN), (40.0, -1.0)] {
+        let (t_bad, o_bad) = ("target_omega", "rotor_speed");
+        for (t, o, bad) in [
+            (f64::NAN, om, t_bad),
+            (0.0, om, t_bad),
+            (-5.0, om, t_bad),
+            (f64::INFINITY, om, t_bad),
+            (40.0, f64::NAN, o_bad),
+            (40.0, -1.0, o_bad),
+        ] {
             match elastic_mode(&s, o, t, DEFAULT_ELEMENTS) {
-                Err(BladeError::InvalidParameter { name, .. }) => {
-                    assert!(name == "target_omega" || name == "rotor_speed")
-                }
+                Err(BladeError::InvalidParameter { name, .. }) => assert_eq!(name, bad, "target {t}, rotor speed {o}"),
                 other => panic!("expected InvalidParameter, got {other:?}"),
             }
         }
         let bad = BladeStructure { r_m: vec![1.0, 0.5], mass_per_length: vec![1.0], ei_flap: vec![1.0] };
         assert!(matches!(elastic_mode(&bad, om, 40.0, 10), Err(BladeError::InvalidParameter { name: "r_m", .. })));
-    }
-
-    // Performance: elastic_mode is called once at initialisation.
-    #[test]
-    fn elastic_mode_is_fast() {
-        let s = uh60a();
-        let start = std::time::Instant::now();
-        let m = elastic_mode(&s, 26.83, 46.39, DEFAULT_ELEMENTS).unwrap();
-        let dt = start.elapsed().as_secs_f64();
-        eprintln!("elastic_mode (UH-60A, 46.39 rad/s): {:.2} ms, ei_scale = {:.6}", dt * 1e3, m.ei_scale);
-        // Typically a few ms; generous bound because the test machine is shared.
-        assert!(dt < 0.25);
     }
 
     // 6. Rigid articulated UH-60A blade (GenHel Sβ, Iβ): 1.035/rev.
