@@ -2,6 +2,7 @@
 //! each (a new command is a new module and one row of [`COMMANDS`]), and answers `heli --help`,
 //! `heli help COMMAND` and `heli --version`; `heli COMMAND --help` is the command's own.
 
+mod blade_modes;
 mod model_description;
 mod options;
 mod simulate;
@@ -27,6 +28,13 @@ const COMMANDS: &[Command] = &[
         summary: simulate::SUMMARY,
         help: simulate::help,
         run: simulate::run,
+    },
+    Command {
+        name: "blade-modes",
+        args: "[OPTIONS]",
+        summary: blade_modes::SUMMARY,
+        help: blade_modes::help,
+        run: blade_modes::run,
     },
     Command {
         name: "model-description",

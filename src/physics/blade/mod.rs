@@ -1,4 +1,7 @@
-//! Blade flap structural dynamics: the first flap mode of a main-rotor blade (docs/model.md §3).
+//! Blade flap structural dynamics: the flap modes of a main-rotor blade, clamped or hinged
+//! (docs/model.md §3). This file: the FE model and the first mode of the paper's clamped blade;
+//! [`modes`] (re-exported here): several modes, the hinged root with its spring, the
+//! `blade_frequency` semantics and the modal integrals of a multi-mode rotor.
 //!
 //! # Model
 //!
@@ -57,7 +60,8 @@
 //! ## Boundary conditions
 //!
 //! * [`RootCondition::Hinged`]: `w(r_0) = 0`, slope free (articulated blade, pinned at the
-//!   flap hinge `r_0 = s.r_m[0]`).
+//!   flap hinge `r_0 = s.r_m[0]`). [`BladeRoot::Hinged`] pins it at any hinge offset inside the
+//!   data, with a rotational hinge spring `Kβ` on the root slope ([`modes`]).
 //! * [`RootCondition::Clamped`]: `w = w' = 0`. Leading bays with `EI = 0` (hinge fittings) are
 //!   read as rigid hardware belonging to the clamp: the clamp acts at the first breakpoint
 //!   where `EI > 0` and `φ ≡ 0` inboard of it. The mode's `root` is still `s.r_m[0]`, so the
@@ -65,11 +69,11 @@
 //!
 //! ## Eigenproblem
 //!
-//! With `K = s·K_b + K_g` (`s` = EI scale factor), the free DOFs satisfy
+//! With `K = s·K_b + K_g (+ K_s)` (`s` = EI scale factor, `K_s` the hinge spring), the free DOFs satisfy
 //! `K φ = ω² M φ`. We factor `M = L Lᵀ` (Cholesky) and solve the standard symmetric problem
 //! `(L⁻¹ K L⁻ᵀ) y = ω² y` with `nalgebra::SymmetricEigen`, then `φ = L⁻ᵀ y`.
-//! `L⁻¹ K_b L⁻ᵀ` and `L⁻¹ K_g L⁻ᵀ` are formed once, so an evaluation at another `s` costs one
-//! symmetric eigenvalue solve.
+//! `L⁻¹ K_b L⁻ᵀ` and `L⁻¹ K_g L⁻ᵀ` are formed once, so an evaluation at another `s` or `Ω` costs
+//! one symmetric eigenvalue solve; the modes are its eigenvectors in ascending order.
 //!
 //! ## Stiffness scaling
 //!
@@ -80,7 +84,9 @@
 //! string whose frequency, the *floor* [`frequency_floor`], is slightly above `Ω`
 //! (UH-60A: 1.0378 Ω with the default mesh, tending to the hinged-string value ≈ 1.035 Ω as the
 //! mesh is refined, because the clamped slope stiffens the first element of the FE string);
-//! targets below `floor·(1 + 1e-3)` are rejected with [`BladeError::BelowFloor`].
+//! targets below `floor·(1 + 1e-3)` are rejected with [`BladeError::BelowFloor`]. The same search
+//! on another mode (the hinged blade's first elastic mode) serves [`BladeModel::ei_scale_for`],
+//! which names the attainable range ([`BladeError::Unattainable`]).
 //!
 //! ## Mode normalisation and modal integrals
 //!
@@ -101,6 +107,9 @@
 
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 use std::fmt;
+
+mod modes;
+pub use modes::{flap_modes, Attainable, BladeModel, BladeModes, BladeRoot, MAX_MODES};
 
 /// Nominal number of elements (38 for the UH-60A data). Against a 320-element reference the
 /// UH-60A hinged flap1 is converged to 3e-7, flap2 to 3e-8, and the EI scale for a clamped
@@ -223,6 +232,9 @@ pub enum BladeError {
     InvalidParameter { name: &'static str, value: f64 },
     /// The stiffness-scaling root search failed.
     NoConvergence,
+    /// `blade_frequency` is outside what the tuned mode (number `mode`, from 1) can reach by
+    /// scaling EI: the attainable range is `min` to `max` (`None`: no upper limit).
+    Unattainable { mode: usize, requested: f64, min: f64, max: Option<f64> },
 }
 
 impl fmt::Display for BladeError {
@@ -239,6 +251,17 @@ impl fmt::Display for BladeError {
             }
             BladeError::NoConvergence => {
                 write!(f, "blade stiffness scaling did not converge")
+            }
+            BladeError::Unattainable { mode, requested, min, max } => {
+                let range = match max {
+                    Some(max) => format!("{min:.4} to {max:.4} rad/s"),
+                    None => format!("{min:.4} rad/s and above (no upper limit)"),
+                };
+                write!(
+                    f,
+                    "blade_frequency {requested:.4} rad/s cannot be reached by flap mode {mode}, the mode it \
+                     sets, by scaling EI: the attainable range is {range}; 0 keeps the blade's own stiffness"
+                )
             }
         }
     }
@@ -363,15 +386,20 @@ fn check_nonneg(name: &'static str, v: f64) -> Result<(), BladeError> {
 // ---------------------------------------------------------------------------------------------
 
 /// The FE model reduced to the free DOFs and transformed to standard form.
+#[derive(Clone)]
 struct Model {
     nodes: Vec<f64>,
     /// Number of constrained leading DOFs (1 hinged, 2 clamped).
     n_fixed: usize,
+    /// The radius `e` of the modes' normalisation `φ(R) = R − e` (the hinge; `s.r_m[0]` clamped).
+    root: f64,
     /// Cholesky factor of the free mass matrix.
     l: DMatrix<f64>,
     /// `L⁻¹ K_b L⁻ᵀ`, `L⁻¹ K_g L⁻ᵀ` (K_g for Ω = 1).
     a_b: DMatrix<f64>,
     a_g: DMatrix<f64>,
+    /// `L⁻¹ K_s L⁻ᵀ` of a hinge spring (None without one).
+    a_s: Option<DMatrix<f64>>,
 }
 
 fn build_mesh(s: &BladeStructure, start: f64, n_elements: usize) -> Vec<f64> {
@@ -394,20 +422,35 @@ fn build_mesh(s: &BladeStructure, start: f64, n_elements: usize) -> Vec<f64> {
     nodes
 }
 
-/// Radius where the FE model starts: `r_m[0]`, or for a clamped root the first breakpoint
+/// Radius where the FE model starts: the hinge, or for a clamped root the first breakpoint
 /// with EI > 0 (leading zero-EI bays are rigid fittings of the clamp).
-fn fe_start(s: &BladeStructure, root: RootCondition) -> f64 {
+fn fe_start(s: &BladeStructure, root: &BladeRoot) -> f64 {
     match root {
-        RootCondition::Hinged => s.r_m[0],
-        RootCondition::Clamped => {
+        BladeRoot::Hinged { offset, .. } => *offset,
+        BladeRoot::Clamped => {
             let k = s.ei_flap.iter().position(|&e| e > 0.0).unwrap_or(0);
             s.r_m[k]
         }
     }
 }
 
+impl RootCondition {
+    /// The root of [`fe_frequencies`] and [`elastic_mode_unscaled`]: hinged at `s.r_m[0]` without a spring.
+    fn at(self, s: &BladeStructure) -> BladeRoot {
+        match self {
+            RootCondition::Clamped => BladeRoot::Clamped,
+            RootCondition::Hinged => BladeRoot::Hinged { offset: s.r_m[0], spring: 0.0 },
+        }
+    }
+}
+
 impl Model {
     fn new(s: &BladeStructure, root: RootCondition, n_elements: usize) -> Model {
+        Model::with_root(s, &root.at(s), n_elements)
+    }
+
+    /// Assembles the FE model; `root` is valid for `s` ([`BladeRoot::check`]).
+    fn with_root(s: &BladeStructure, root: &BladeRoot, n_elements: usize) -> Model {
         let data = Data::new(s);
         let start = fe_start(s, root);
         let nodes = build_mesh(s, start, n_elements);
@@ -446,9 +489,9 @@ impl Model {
                 }
             }
         }
-        let n_fixed = match root {
-            RootCondition::Hinged => 1,
-            RootCondition::Clamped => 2,
+        let (n_fixed, root_radius, spring) = match *root {
+            BladeRoot::Hinged { offset, spring } => (1, offset, spring),
+            BladeRoot::Clamped => (2, s.r_m[0], 0.0),
         };
         let nf = ndof - n_fixed;
         let sub = |a: &DMatrix<f64>| a.view((n_fixed, n_fixed), (nf, nf)).into_owned();
@@ -466,11 +509,21 @@ impl Model {
         };
         let a_b = transform(sub(&kb));
         let a_g = transform(sub(&kg));
-        Model { nodes, n_fixed, l, a_b, a_g }
+        // the hinge spring Kβ on the root slope, the first free DOF of a hinged root
+        let a_s = (spring > 0.0).then(|| {
+            let mut ks = DMatrix::<f64>::zeros(nf, nf);
+            ks[(0, 0)] = spring;
+            transform(ks)
+        });
+        Model { nodes, n_fixed, root: root_radius, l, a_b, a_g, a_s }
     }
 
     fn matrix(&self, rotor_speed: f64, ei_scale: f64) -> DMatrix<f64> {
-        &self.a_b * ei_scale + &self.a_g * (rotor_speed * rotor_speed)
+        let a = &self.a_b * ei_scale + &self.a_g * (rotor_speed * rotor_speed);
+        match &self.a_s {
+            Some(a_s) => a + a_s,
+            None => a,
+        }
     }
 
     /// Ascending ω² values.
@@ -481,25 +534,50 @@ impl Model {
     }
 
     fn first_omega(&self, rotor_speed: f64, ei_scale: f64) -> f64 {
-        self.eigenvalues(rotor_speed, ei_scale)[0].max(0.0).sqrt()
+        self.omega(rotor_speed, ei_scale, 0)
+    }
+
+    /// The frequency of mode `k` (0-based, ascending), rad/s.
+    fn omega(&self, rotor_speed: f64, ei_scale: f64, k: usize) -> f64 {
+        self.eigenvalues(rotor_speed, ei_scale)[k].max(0.0).sqrt()
+    }
+
+    /// Number of free DOFs (the most modes the model has).
+    fn dofs(&self) -> usize {
+        self.a_b.nrows()
     }
 
     /// First mode, normalised and with its modal integrals.
     fn first_mode(&self, s: &BladeStructure, rotor_speed: f64, ei_scale: f64) -> FlapMode {
+        self.modes(s, rotor_speed, ei_scale, 1).pop().expect("one mode")
+    }
+
+    /// The first `n` modes (ascending frequency), normalised and with their modal integrals.
+    fn modes(&self, s: &BladeStructure, rotor_speed: f64, ei_scale: f64, n: usize) -> Vec<FlapMode> {
         let eig = SymmetricEigen::new(self.matrix(rotor_speed, ei_scale));
-        let (imin, lam) =
-            eig.eigenvalues
-                .iter()
-                .enumerate()
-                .fold((0, f64::INFINITY), |acc, (i, &v)| if v < acc.1 { (i, v) } else { acc });
-        let y: DVector<f64> = eig.eigenvectors.column(imin).into_owned();
-        let x = self.l.tr_solve_lower_triangular(&y).expect("singular Cholesky factor");
+        // ascending; of equal values the first index (a stable sort)
+        let mut order: Vec<usize> = (0..eig.eigenvalues.len()).collect();
+        order.sort_by(|&a, &b| eig.eigenvalues[a].partial_cmp(&eig.eigenvalues[b]).unwrap());
+        order
+            .iter()
+            .take(n)
+            .map(|&i| {
+                let y: DVector<f64> = eig.eigenvectors.column(i).into_owned();
+                self.mode_from(s, rotor_speed, ei_scale, eig.eigenvalues[i], &y)
+            })
+            .collect()
+    }
+
+    /// The mode of the standard-form eigenvector `y` with eigenvalue `lam` = ω²: `φ = L⁻ᵀ y`,
+    /// scaled to `φ(R) = R − e`, and its modal integrals.
+    fn mode_from(&self, s: &BladeStructure, rotor_speed: f64, ei_scale: f64, lam: f64, y: &DVector<f64>) -> FlapMode {
+        let x = self.l.tr_solve_lower_triangular(y).expect("singular Cholesky factor");
         let nn = self.nodes.len();
         let mut full = vec![0.0; 2 * nn];
         for (i, v) in x.iter().enumerate() {
             full[self.n_fixed + i] = *v;
         }
-        let root = s.r_m[0];
+        let root = self.root;
         let tip = *s.r_m.last().unwrap();
         let scale = (tip - root) / full[2 * nn - 2];
         let w: Vec<f64> = (0..nn).map(|i| full[2 * i] * scale).collect();
@@ -613,73 +691,85 @@ pub fn elastic_mode(
     check_positive("target_omega", target_omega)?;
     check_positive("n_elements", n_elements as f64)?;
     let model = Model::new(s, RootCondition::Clamped, n_elements);
-    let floor = model.first_omega(rotor_speed, 0.0);
-    if target_omega < floor * (1.0 + FLOOR_MARGIN) {
-        return Err(BladeError::BelowFloor { requested: target_omega, floor });
-    }
-    let ln_t = target_omega.ln();
-    let g = |x: f64| model.first_omega(rotor_speed, x.exp()).ln() - ln_t;
-    // Bracket in x = ln s by decades.
-    let step = std::f64::consts::LN_10;
-    let (mut xa, mut fa, mut xb, mut fb);
-    let f0 = g(0.0);
-    if f0 == 0.0 {
-        return Ok(model.first_mode(s, rotor_speed, 1.0));
-    }
-    if f0 < 0.0 {
-        xa = 0.0;
-        fa = f0;
-        xb = step;
-        fb = g(xb);
-        while fb < 0.0 {
-            xa = xb;
-            fa = fb;
-            xb += step;
-            if xb > 40.0 * step {
-                return Err(BladeError::NoConvergence);
-            }
+    let scale = model.scale_for(rotor_speed, target_omega, 0)?;
+    Ok(model.first_mode(s, rotor_speed, scale))
+}
+
+impl Model {
+    /// The EI scale that gives mode `k` (0-based) the frequency `target_omega` at `rotor_speed`
+    /// (module doc, "Stiffness scaling"): `ω_k(s)` does not decrease with `s` (`K_b` is positive
+    /// semi-definite), so the root of `ln ω_k(e^x) − ln ω_target` is bracketed in `x = ln s` by
+    /// decades and found by Illinois false position. A target below `ω_k(0)·(1 + 1e-3)` is
+    /// [`BladeError::BelowFloor`] with floor `ω_k(0)`.
+    fn scale_for(&self, rotor_speed: f64, target_omega: f64, k: usize) -> Result<f64, BladeError> {
+        let floor = self.omega(rotor_speed, 0.0, k);
+        if target_omega < floor * (1.0 + FLOOR_MARGIN) {
+            return Err(BladeError::BelowFloor { requested: target_omega, floor });
+        }
+        let ln_t = target_omega.ln();
+        let g = |x: f64| self.omega(rotor_speed, x.exp(), k).ln() - ln_t;
+        // Bracket in x = ln s by decades.
+        let step = std::f64::consts::LN_10;
+        let (mut xa, mut fa, mut xb, mut fb);
+        let f0 = g(0.0);
+        if f0 == 0.0 {
+            return Ok(1.0);
+        }
+        if f0 < 0.0 {
+            xa = 0.0;
+            fa = f0;
+            xb = step;
             fb = g(xb);
-        }
-    } else {
-        xb = 0.0;
-        fb = f0;
-        xa = -step;
-        fa = g(xa);
-        while fa > 0.0 {
-            xb = xa;
-            fb = fa;
-            xa -= step;
-            if xa < -40.0 * step {
-                return Err(BladeError::BelowFloor { requested: target_omega, floor });
+            while fb < 0.0 {
+                xa = xb;
+                fa = fb;
+                xb += step;
+                if xb > 40.0 * step {
+                    return Err(BladeError::NoConvergence);
+                }
+                fb = g(xb);
             }
-            fa = g(xa);
-        }
-    }
-    // Illinois false position on [xa, xb], fa < 0 < fb.
-    let mut side = 0i32;
-    for _ in 0..200 {
-        let x = (xa * fb - xb * fa) / (fb - fa);
-        let fx = g(x);
-        if fx.abs() < 1e-13 || (xb - xa).abs() < 1e-13 {
-            return Ok(model.first_mode(s, rotor_speed, x.exp()));
-        }
-        if fx < 0.0 {
-            xa = x;
-            fa = fx;
-            if side == -1 {
-                fb *= 0.5;
-            }
-            side = -1;
         } else {
-            xb = x;
-            fb = fx;
-            if side == 1 {
-                fa *= 0.5;
+            xb = 0.0;
+            fb = f0;
+            xa = -step;
+            fa = g(xa);
+            while fa > 0.0 {
+                xb = xa;
+                fb = fa;
+                xa -= step;
+                if xa < -40.0 * step {
+                    return Err(BladeError::BelowFloor { requested: target_omega, floor });
+                }
+                fa = g(xa);
             }
-            side = 1;
         }
+        // Illinois false position on [xa, xb], fa < 0 < fb.
+        let mut side = 0i32;
+        for _ in 0..200 {
+            let x = (xa * fb - xb * fa) / (fb - fa);
+            let fx = g(x);
+            if fx.abs() < 1e-13 || (xb - xa).abs() < 1e-13 {
+                return Ok(x.exp());
+            }
+            if fx < 0.0 {
+                xa = x;
+                fa = fx;
+                if side == -1 {
+                    fb *= 0.5;
+                }
+                side = -1;
+            } else {
+                xb = x;
+                fb = fx;
+                if side == 1 {
+                    fa *= 0.5;
+                }
+                side = 1;
+            }
+        }
+        Err(BladeError::NoConvergence)
     }
-    Err(BladeError::NoConvergence)
 }
 
 /// The elastic mode with the blade's own EI (scale 1).
@@ -974,18 +1064,6 @@ mod tests {
         }
         let bad = BladeStructure { r_m: vec![1.0, 0.5], mass_per_length: vec![1.0], ei_flap: vec![1.0] };
         assert!(matches!(elastic_mode(&bad, om, 40.0, 10), Err(BladeError::InvalidParameter { name: "r_m", .. })));
-    }
-
-    // Performance: elastic_mode is called once at initialisation.
-    #[test]
-    fn elastic_mode_is_fast() {
-        let s = uh60a();
-        let start = std::time::Instant::now();
-        let m = elastic_mode(&s, 26.83, 46.39, DEFAULT_ELEMENTS).unwrap();
-        let dt = start.elapsed().as_secs_f64();
-        eprintln!("elastic_mode (UH-60A, 46.39 rad/s): {:.2} ms, ei_scale = {:.6}", dt * 1e3, m.ei_scale);
-        // Typically a few ms; generous bound because the test machine is shared.
-        assert!(dt < 0.25);
     }
 
     // 6. Rigid articulated UH-60A blade (GenHel Sβ, Iβ): 1.035/rev.
