@@ -26,6 +26,19 @@ struct Settings {
     integrals: bool,
 }
 
+impl Default for Settings {
+    fn default() -> Settings {
+        Settings {
+            model: Model::default(),
+            root: Root::Clamped,
+            modes: MAX_MODES,
+            blade_frequency: None,
+            fan_plot: None,
+            integrals: false,
+        }
+    }
+}
+
 impl HasModel for Settings {
     fn model(&mut self) -> &mut Model {
         &mut self.model
@@ -134,14 +147,7 @@ fn ratios(spec: &str) -> Result<Vec<f64>, String> {
 
 /// `heli blade-modes [OPTIONS]`.
 pub fn run(args: &[String]) -> Result<(), String> {
-    let mut s = Settings {
-        model: Model::default(),
-        root: Root::Clamped,
-        modes: MAX_MODES,
-        blade_frequency: None,
-        fan_plot: None,
-        integrals: false,
-    };
+    let mut s = Settings::default();
     match options::parse("blade-modes", args, &opts(), &mut s)? {
         Parsed::Help => {
             print!("{}", help());
@@ -224,14 +230,7 @@ mod tests {
     use super::*;
 
     fn settings(a: &[&str]) -> Result<Settings, String> {
-        let mut s = Settings {
-            model: Model::default(),
-            root: Root::Clamped,
-            modes: MAX_MODES,
-            blade_frequency: None,
-            fan_plot: None,
-            integrals: false,
-        };
+        let mut s = Settings::default();
         let args: Vec<String> = a.iter().map(|x| x.to_string()).collect();
         options::parse("blade-modes", &args, &opts(), &mut s)?;
         Ok(s)
