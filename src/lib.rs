@@ -13,6 +13,7 @@
 //!   helicopters.
 //! * [`physics`]: the aircraft data and the helicopter `Ẋ = f(X, U, t)`.
 //! * [`trim`]: the trim of the physics.
+//! * [`linearize`]: the state-space model, the modes and the derivatives about a trim.
 //! * [`simulation`]: the time stepping of one helicopter (the entry point of the CLI and of the
 //!   FMU).
 //! * [`fmi`]: the FMI 2.0 Co-Simulation kit, generic over the model (this crate's FMU and the
@@ -25,6 +26,7 @@
 #![deny(unsafe_code)]
 
 pub mod integrate;
+pub mod linearize;
 pub mod physics;
 pub mod simulation;
 pub mod trim;

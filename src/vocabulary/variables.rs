@@ -55,8 +55,6 @@ pub enum Param {
     NewmarkMaxStep,
 }
 
-const STICK: &str = "added to the trimmed stick position, percent of full travel";
-
 /// THE inputs, one entry each: `(field of Inputs, variant of Input, value reference, name,
 /// unit, description)`, all Real, start value 0. `with_inputs!(m args...)` expands to
 /// `m! { args... ; entries }`: below into the enum [`Input`] and the rows of the table, in
@@ -64,10 +62,10 @@ const STICK: &str = "added to the trimmed stick position, percent of full travel
 macro_rules! with_inputs {
     ($then:ident $($args:tt)*) => {
         $then! { $($args)* ;
-            (collective_delta, CollectiveDelta, 100, "collective_delta", "%", STICK),
-            (lateral_delta, LateralDelta, 101, "lateral_delta", "%", STICK),
-            (longitudinal_delta, LongitudinalDelta, 102, "longitudinal_delta", "%", STICK),
-            (pedal_delta, PedalDelta, 103, "pedal_delta", "%", STICK),
+            (collective_delta, CollectiveDelta, 100, "collective_delta", "%", "added to the trimmed collective stick, percent of full travel (0 % = full down, 100 % = full up)"),
+            (lateral_delta, LateralDelta, 101, "lateral_delta", "%", "added to the trimmed lateral stick, percent of full travel (0 % = full left, 100 % = full right)"),
+            (longitudinal_delta, LongitudinalDelta, 102, "longitudinal_delta", "%", "added to the trimmed longitudinal stick, percent of full travel (0 % = full aft, 100 % = full forward)"),
+            (pedal_delta, PedalDelta, 103, "pedal_delta", "%", "added to the trimmed pedal position, percent of full travel (0 % = full left pedal, 100 % = full right pedal)"),
             (wind_north, WindNorth, 104, "wind_north", "m/s", "wind towards north (NED), added to the built-in shear"),
             (wind_east, WindEast, 105, "wind_east", "m/s", "wind towards east (NED), added to the built-in shear"),
             (wind_down, WindDown, 106, "wind_down", "m/s", "wind downwards (NED), added to the built-in shear"),
@@ -105,20 +103,20 @@ macro_rules! with_outputs {
         (lambda1s, Lambda1s, 219, "lambda1s", "1", "sine inflow ratio of the main rotor"),
         (thrust, Thrust, 220, "thrust", "N", "main-rotor thrust"),
         (main_rotor_power, MainRotorPower, 221, "main_rotor_power", "W", "main-rotor shaft power"),
-        (rotor_x, RotorX, 222, "rotor_X", "N", "main-rotor force, body x axis"),
-        (rotor_y, RotorY, 223, "rotor_Y", "N", "main-rotor force, body y axis"),
-        (rotor_z, RotorZ, 224, "rotor_Z", "N", "main-rotor force, body z axis"),
-        (rotor_l, RotorL, 225, "rotor_L", "N.m", "main-rotor moment about the body x axis (roll)"),
-        (rotor_m, RotorM, 226, "rotor_M", "N.m", "main-rotor moment about the body y axis (pitch)"),
-        (rotor_n, RotorN, 227, "rotor_N", "N.m", "main-rotor moment about the body z axis (yaw)"),
-        (theta0_main, Theta0Main, 228, "theta0_main", "rad", "main-rotor collective pitch"),
-        (a1c, A1c, 229, "A1c", "rad", "main-rotor lateral cyclic pitch"),
-        (b1c, B1c, 230, "B1c", "rad", "main-rotor longitudinal cyclic pitch"),
-        (theta0_tail, Theta0Tail, 231, "theta0_tail", "rad", "tail-rotor collective pitch"),
-        (collective_pct, CollectivePct, 232, "collective_pct", "%", "collective stick position, percent of full travel"),
-        (lateral_pct, LateralPct, 233, "lateral_pct", "%", "lateral stick position, percent of full travel"),
-        (longitudinal_pct, LongitudinalPct, 234, "longitudinal_pct", "%", "longitudinal stick position, percent of full travel"),
-        (pedal_pct, PedalPct, 235, "pedal_pct", "%", "pedal position, percent of full travel"),
+        (rotor_x, RotorX, 222, "rotor_X", "N", "main-rotor hub force on the airframe (aerodynamic, and the blades' inertia and weight), body x axis"),
+        (rotor_y, RotorY, 223, "rotor_Y", "N", "main-rotor hub force on the airframe (aerodynamic, and the blades' inertia and weight), body y axis"),
+        (rotor_z, RotorZ, 224, "rotor_Z", "N", "main-rotor hub force on the airframe (aerodynamic, and the blades' inertia and weight), body z axis"),
+        (rotor_l, RotorL, 225, "rotor_L", "N.m", "main-rotor hub moment on the airframe about the hub, body x axis (roll)"),
+        (rotor_m, RotorM, 226, "rotor_M", "N.m", "main-rotor hub moment on the airframe about the hub, body y axis (pitch)"),
+        (rotor_n, RotorN, 227, "rotor_N", "N.m", "main-rotor hub moment on the airframe about the hub, body z axis (yaw)"),
+        (theta0_main, Theta0Main, 228, "theta0_main", "rad", "main-rotor collective pitch (at the root of the twist table)"),
+        (a1c, A1c, 229, "A1c", "rad", "main-rotor lateral cyclic pitch, the cos(psi + phase) coefficient (positive tilts the disc left)"),
+        (b1c, B1c, 230, "B1c", "rad", "main-rotor longitudinal cyclic pitch, the sin(psi + phase) coefficient (negative tilts the disc forward)"),
+        (theta0_tail, Theta0Tail, 231, "theta0_tail", "rad", "tail-rotor blade pitch at the root of its linear twist (GenHel's collective plus its 5 deg bias)"),
+        (collective_pct, CollectivePct, 232, "collective_pct", "%", "collective stick position, percent of full travel (0 % = full down)"),
+        (lateral_pct, LateralPct, 233, "lateral_pct", "%", "lateral stick position, percent of full travel (100 % = full right)"),
+        (longitudinal_pct, LongitudinalPct, 234, "longitudinal_pct", "%", "longitudinal stick position, percent of full travel (100 % = full forward)"),
+        (pedal_pct, PedalPct, 235, "pedal_pct", "%", "pedal position, percent of full travel (100 % = full right pedal)"),
         }
     };
 }
@@ -167,8 +165,8 @@ const PARAMETER_ROWS: [Var; 16] = [
         "number of azimuth stations of the main rotor"),
     parameter(P(Mass), 5, "mass", Real, "kg", Start::Real(7257.9), Some(1000.0), Some(20000.0),
         "gross mass"),
-    parameter(P(RotorSpeed), 6, "rotor_speed", Real, "rad/s", Start::Real(26.83), Some(10.0), Some(60.0),
-        "main-rotor speed, held constant"),
+    parameter(P(RotorSpeed), 6, "rotor_speed", Real, "rad/s", Start::Real(27.0), Some(10.0), Some(60.0),
+        "main-rotor speed, held constant (GenHel and TM-85890: 27.0 rad/s, 258 rpm; the paper prints 26.83, which is the UH-60A's rotor radius in feet)"),
     parameter(P(InitialAirspeed), 7, "initial_airspeed", Real, "m/s", Start::Real(100.0 * KNOT), Some(0.0), Some(90.0),
         "initial (trim) true airspeed"),
     parameter(P(InitialAltitude), 8, "initial_altitude", Real, "m", Start::Real(1600.2), Some(10.0), Some(6000.0),

@@ -3,6 +3,7 @@
 //! `heli help COMMAND` and `heli --version`; `heli COMMAND --help` is the command's own.
 
 mod blade_modes;
+mod linearize;
 mod model_description;
 mod options;
 mod simulate;
@@ -28,6 +29,13 @@ const COMMANDS: &[Command] = &[
         summary: simulate::SUMMARY,
         help: simulate::help,
         run: simulate::run,
+    },
+    Command {
+        name: "linearize",
+        args: "--speed A[:B[:STEP]] --out DIR [OPTIONS]",
+        summary: linearize::SUMMARY,
+        help: linearize::help,
+        run: linearize::run,
     },
     Command {
         name: "blade-modes",
@@ -117,7 +125,7 @@ mod tests {
     fn help_is_not_an_argument() {
         // `heli simulate --help` once read `--help` as the scenario's name
         let args = |a: &[&str]| a.iter().map(|s| s.to_string()).collect::<Vec<_>>();
-        for c in ["trim", "simulate", "model-description"] {
+        for c in ["trim", "simulate", "linearize", "model-description"] {
             assert_eq!(run(&args(&[c, "--help"])), Ok(()));
             assert_eq!(run(&args(&["help", c])), Ok(()));
         }
