@@ -27,41 +27,24 @@
 //!   and the control derivatives per % of stick.
 
 use crate::physics::controls::Sticks;
-use crate::physics::helicopter::{Helicopter, StateVec, N_STATES};
+use crate::physics::helicopter::{Helicopter, Layout, StateVec, N_STATES_ONE_MODE};
 use crate::trim::Trim;
 use nalgebra::{Complex, DMatrix, DVector};
 
-/// The state names in the order of the state vector (docs/model.md §1).
-pub const STATE_NAMES: [&str; N_STATES] = [
-    "u",
-    "v",
-    "w",
-    "p",
-    "q",
-    "r",
-    "phi",
-    "theta",
-    "psi",
-    "north",
-    "east",
-    "down",
-    "lambda0",
-    "lambda1s",
-    "lambda1c",
-    "lambda0_tail",
-    "q0",
-    "q1c",
-    "q1s",
-    "q0_tail",
-    "q1c_tail",
-    "q1s_tail",
-    "q0_dot",
-    "q1c_dot",
-    "q1s_dot",
-    "q0_tail_dot",
-    "q1c_tail_dot",
-    "q1s_tail_dot",
-];
+/// The state names of the one-mode model in the order of the state vector (docs/model.md §1);
+/// [`state_names`] gives them for any number of modes.
+pub const STATE_NAMES: [&str; N_STATES_ONE_MODE] = crate::physics::helicopter::STATE_NAMES_ONE_MODE;
+
+/// The layout of a model with `n` states.
+fn layout_of(n: usize) -> Layout {
+    Layout { modes: 1 + (n - N_STATES_ONE_MODE) / 6 }
+}
+
+/// The names of the `n` states of a model (docs/model.md §1; the further modes' as `q0_mode2`, ...).
+pub fn state_names(n: usize) -> Vec<String> {
+    let lay = layout_of(n);
+    (0..n).map(|j| lay.state_name(j)).collect()
+}
 
 /// The inputs: the four stick deltas, percent of travel.
 pub const INPUT_NAMES: [&str; 4] = ["collective", "lateral", "longitudinal", "pedal"];
@@ -87,16 +70,18 @@ pub fn state_scale(h: &Helicopter, j: usize) -> f64 {
         16..=18 => deg,
         19..=21 => deg,
         22..=24 => h.main.omega * deg,
-        _ => h.tail.omega * deg,
+        25..=27 => h.tail.omega * deg,
+        _ if j < h.layout.extra_rates() => deg,
+        _ => h.main.omega * deg,
     }
 }
 
 /// The linear model at one trim.
 #[derive(Debug, Clone)]
 pub struct Linearization {
-    /// 28 × 28, in the state order of [`STATE_NAMES`].
+    /// n × n (n = 28 with one flap mode), in the state order of [`state_names`].
     pub a: DMatrix<f64>,
-    /// 28 × 4, inputs [`INPUT_NAMES`] (per % of stick).
+    /// n × 4, inputs [`INPUT_NAMES`] (per % of stick).
     pub b: DMatrix<f64>,
     /// The step factor used.
     pub factor: f64,
@@ -105,25 +90,26 @@ pub struct Linearization {
 /// A and B at the trim by central differences with steps `factor · scale` (module doc).
 pub fn linearize(h: &Helicopter, trim: &Trim, factor: f64) -> Linearization {
     let f = |x: &StateVec, s: &Sticks| h.eval(0.0, x, s, &nalgebra::Vector3::zeros()).dx;
-    let mut a = DMatrix::<f64>::zeros(N_STATES, N_STATES);
-    for j in 0..N_STATES {
+    let n = h.layout.n_states();
+    let mut a = DMatrix::<f64>::zeros(n, n);
+    for j in 0..n {
         let d = factor * state_scale(h, j);
         let (mut xp, mut xm) = (trim.state, trim.state);
         xp[j] += d;
         xm[j] -= d;
         let (fp, fm) = (f(&xp, &trim.sticks), f(&xm, &trim.sticks));
-        for i in 0..N_STATES {
+        for i in 0..n {
             a[(i, j)] = (fp[i] - fm[i]) / (2.0 * d);
         }
     }
-    let mut b = DMatrix::<f64>::zeros(N_STATES, N_INPUTS);
+    let mut b = DMatrix::<f64>::zeros(n, N_INPUTS);
     for j in 0..N_INPUTS {
         let d = factor; // percent of stick
         let (mut sp, mut sm) = (trim.sticks.as_array(), trim.sticks.as_array());
         sp[j] += d;
         sm[j] -= d;
         let (fp, fm) = (f(&trim.state, &Sticks::from_array(sp)), f(&trim.state, &Sticks::from_array(sm)));
-        for i in 0..N_STATES {
+        for i in 0..n {
             b[(i, j)] = (fp[i] - fm[i]) / (2.0 * d);
         }
     }
@@ -161,8 +147,8 @@ impl Mode {
 }
 
 /// The states the modes are computed over: all but the navigation states.
-pub fn modal_states() -> Vec<usize> {
-    (0..N_STATES).filter(|j| !NAVIGATION.contains(j)).collect()
+pub fn modal_states(n: usize) -> Vec<usize> {
+    (0..n).filter(|j| !NAVIGATION.contains(j)).collect()
 }
 
 /// A vector of the null space of `m` (nearly singular) by inverse iteration.
@@ -183,7 +169,8 @@ fn inverse_iteration(m: &DMatrix<Complex<f64>>) -> DVector<Complex<f64>> {
 
 /// The modes of A (module doc), sorted by frequency.
 pub fn modes(a: &DMatrix<f64>) -> Vec<Mode> {
-    let idx = modal_states();
+    let idx = modal_states(a.nrows());
+    let names = state_names(a.nrows());
     let n = idx.len();
     let am = DMatrix::from_fn(n, n, |i, j| a[(idx[i], idx[j])]);
     let ac = am.map(|x| Complex::new(x, 0.0));
@@ -208,7 +195,7 @@ pub fn modes(a: &DMatrix<f64>) -> Vec<Mode> {
             .iter()
             .take(3)
             .filter(|&&i| p[i] >= 0.25 * p[order[0]])
-            .map(|&i| STATE_NAMES[idx[i]])
+            .map(|&i| names[idx[i]].as_str())
             .collect::<Vec<_>>()
             .join("+");
         out.push(Mode { eigenvalue: *lam, name, participation: p });
@@ -252,7 +239,7 @@ pub struct Derivatives {
 /// derivatives (module doc).
 pub fn quasi_static_derivatives(h: &Helicopter, lin: &Linearization, trim: &Trim) -> Option<Derivatives> {
     let s = FIRST_ROTOR_STATE;
-    let nf = N_STATES - s;
+    let nf = lin.a.nrows() - s;
     let a = &lin.a;
     let a_ss = a.view((0, 0), (s, s));
     let a_sf = a.view((0, s), (s, nf));
@@ -338,7 +325,7 @@ pub fn step_study(h: &Helicopter, trim: &Trim) -> Vec<StepStudyRow> {
     for k in 0..lins.len() - 1 {
         let (x, y) = (&lins[k], &lins[k + 1]);
         let mut col_change = 0.0f64;
-        for j in 0..N_STATES {
+        for j in 0..x.a.ncols() {
             let big = y.a.column(j).amax();
             if big > 0.0 {
                 col_change = col_change.max((x.a.column(j) - y.a.column(j)).amax() / big);

@@ -82,7 +82,7 @@ fn rotor_sums(rotor: &Rotor, s_r: f64, x: &StateVec, flap: usize, flap_d: usize,
     assert_eq!(rotor.det, 1.0, "the UH-60A rotors are right-handed in their frames");
     let om = rotor.omega;
     let (mb, irr) = (rotor.blade_mass, rotor.i_rr);
-    let (ms, s0, s1, wf) = (rotor.mode.m_star, rotor.mode.s0, rotor.mode.s1, rotor.mode.omega);
+    let (ms, s0, s1, wf) = (rotor.modes[0].m_star, rotor.modes[0].s0, rotor.modes[0].s1, rotor.modes[0].omega);
     let vb = Vector3::new(x[0], x[1], x[2]);
     let w_b = Vector3::new(x[3], x[4], x[5]);
     let w = a * w_b;

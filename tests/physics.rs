@@ -21,7 +21,7 @@ const OMEGA: f64 = 27.0; // the default rotor speed (GenHel, TM-85890)
 #[test]
 fn rigid_blade_flap_frequency_is_1_035_per_rev() {
     let h = heli(&params(None));
-    let nu = h.main.mode.omega / OMEGA;
+    let nu = h.main.modes[0].omega / OMEGA;
     // the articulated blade with offset hinge: ν² = 1 + e·Sβ/Iβ (Kβ = 0), from the data file
     let a = aircraft();
     let rb = &a.main_rotor.rigid_blade;
@@ -38,7 +38,7 @@ fn rigid_blade_flap_frequency_is_1_035_per_rev() {
     // and the elastic blade is scaled to the requested frequency (root search, converged to ~1e-9)
     for w in [46.39, 61.78, 137.57] {
         let he = heli(&params(Some(w)));
-        assert!(rel(he.main.mode.omega, w) < 1e-6, "elastic mode {} for requested {w}", he.main.mode.omega);
+        assert!(rel(he.main.modes[0].omega, w) < 1e-6, "elastic mode {} for requested {w}", he.main.modes[0].omega);
     }
 }
 
@@ -86,8 +86,8 @@ fn fit_residual(t: &[f64], x: &[f64], freqs: &[f64]) -> f64 {
 
 fn vacuum_case(rotor: &Rotor, label: &str) {
     let om = rotor.omega;
-    let w = rotor.mode.omega;
-    let ms = rotor.mode.m_star;
+    let w = rotor.modes[0].omega;
+    let ms = rotor.modes[0].m_star;
     let nb = rotor.blades;
     assert_eq!(rotor.damping_ratio, 0.0, "UH-60A data: no structural damping");
     let period = 2.0 * PI / om;
@@ -411,7 +411,7 @@ fn loads_converge_with_a_smooth_twist() {
                 delta3: 0.0,
                 swash_phase: h.main.swash_phase,
                 uniform_inflow: false,
-                mode: h.main.mode.clone(),
+                modes: h.main.modes.clone(),
                 damping_ratio: 0.0,
                 i_rr: h.main.i_rr,
                 blade_mass: h.main.blade_mass,
@@ -492,7 +492,7 @@ fn hub_moment_stiffness_grows_as_omega_squared_minus_rotor_speed_squared() {
             / (2.0 * d);
         // the structural part of the hub moment: root moment of the blade's d'Alembert and
         // elastic loads = −(Nb/2) S1 (ω² − Ω²) per unit q1c (S1 = ∫mφr, the mode's first moment)
-        let m = &h.main.mode;
+        let m = &h.main.modes[0];
         let pred = -(h.main.blades as f64 / 2.0) * m.s1 * (w * w - OMEGA * OMEGA);
         let pred_mstar = -(h.main.blades as f64 / 2.0) * m.m_star * (w * w - OMEGA * OMEGA);
         eprintln!("ω = {w}: ∂M_pitch/∂q1c = {kp:.4e} N m/rad; −(Nb/2)S1(ω²−Ω²) = {pred:.4e} (ratio {:.3}); −(Nb/2)M*(ω²−Ω²) = {pred_mstar:.4e}; S1 = {:.1}, M* = {:.1}", kp / pred, m.s1, m.m_star);
@@ -589,7 +589,7 @@ fn blade_frequency_below_the_floor_is_refused_naming_it() {
     // just above the floor it builds, and the mode has the requested frequency
     let ok = Parameters { rotor_speed: 30.0, blade_frequency: 32.5, ..Parameters::default() };
     let h = Helicopter::new(&ok, &aircraft()).unwrap();
-    assert!((h.main.mode.omega - 32.5).abs() < 1e-6);
+    assert!((h.main.modes[0].omega - 32.5).abs() < 1e-6);
 }
 
 // ------------------------------------------------------------------ the paper's trim method

@@ -56,7 +56,7 @@ pub fn trimmed_call(sim: &Simulation) -> (StateVec, Sticks, MainRotorCall) {
 /// The blade modes' Newmark integrator of a staggered simulation (the blade matrices and the
 /// trimmed state's load Jacobians in its implicit matrix).
 pub fn newmark_fixture(sim: &Simulation) -> Newmark<N_BLADE> {
-    sim.blade_integrator().clone()
+    sim.blade_integrator().one_mode().expect("the benchmarks run the one-mode model").clone()
 }
 
 /// `n` Newmark steps of the fixture at one step size (the effective matrix factored once, then

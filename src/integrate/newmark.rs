@@ -205,9 +205,9 @@ where
         &mut self,
         load: &mut F,
         t: f64,
-        x: &[f64; N],
-        v: &[f64; N],
-        a: &mut [f64; N],
+        x: &[f64],
+        v: &[f64],
+        a: &mut [f64],
     ) -> Result<(), E>
     where
         F: FnMut(f64, &[f64], &[f64], &mut [f64]) -> Result<(), E>,
@@ -220,14 +220,15 @@ where
             a.fill(f64::NAN);
             return Ok(());
         };
-        let (xs, vs) = (SVector::<f64, N>::from(*x), SVector::<f64, N>::from(*v));
+        assert!(x.len() == N && v.len() == N && a.len() == N, "state size");
+        let (xs, vs) = (SVector::<f64, N>::from_column_slice(x), SVector::<f64, N>::from_column_slice(v));
         let mut acc = self.fbuf - self.c_raw * vs - self.k_raw * xs;
         solve(lu, &mut acc);
         a.copy_from_slice(acc.as_slice());
         Ok(())
     }
 
-    /// Advance `(t, x, v, a)` by `h` (docs/model.md §11); `a` must be consistent at `t` (see
+    /// Advance `(t, x, v, a)` (`N` values each) by `h` (docs/model.md §11); `a` must be consistent at `t` (see
     /// [`initial_acceleration`](Self::initial_acceleration)). The load is evaluated at `t + h`
     /// on the iterates; returns the number of load evaluations. If the iteration does not meet
     /// the tolerance within `max_iter`, the last iterate is returned and
@@ -238,13 +239,14 @@ where
         load: &mut F,
         t: f64,
         h: f64,
-        x: &mut [f64; N],
-        v: &mut [f64; N],
-        a: &mut [f64; N],
+        x: &mut [f64],
+        v: &mut [f64],
+        a: &mut [f64],
     ) -> Result<usize, E>
     where
         F: FnMut(f64, &[f64], &[f64], &mut [f64]) -> Result<(), E>,
     {
+        assert!(x.len() == N && v.len() == N && a.len() == N, "state size");
         self.converged = false;
         self.singular = false;
         if h == 0.0 {
@@ -265,7 +267,7 @@ where
             self.vp[i] = v[i] + h * (1.0 - g) * a[i];
         }
         self.rhs0 = -(self.c_eff * self.vp) - self.k_eff * self.xp;
-        self.a_it = SVector::from(*a);
+        self.a_it = SVector::from_column_slice(a);
         let t1 = t + h;
         let max_iter = self.max_iter.max(1);
         let mut iters = 0;

@@ -22,15 +22,19 @@
 //! | 16-18 | main-rotor multi-blade flap coordinates q0, q1c, q1s (equivalent angles, rad) |
 //! | 19-21 | tail-rotor multi-blade flap coordinates |
 //! | 22-27 | their rates, same order |
+//! | 28.. | with N > 1 main-rotor flap modes: modes 2..N's coordinates (q0, q1c, q1s each, 3(N − 1)), then their rates |
 //!
 //! The first 16 are the "slow" states that the adaptive Runge-Kutta pair of a staggered scheme
 //! integrates (Dormand-Prince for `integrator = 0`, Bogacki-Shampine for `integrator = 2`);
-//! 16-27 are the blade modal system that Newmark integrates (docs/model.md §11).
+//! the rest are the blade modal system that Newmark integrates (docs/model.md §11), whose
+//! degrees of freedom are ordered main mode 1, tail, main modes 2..N ([`Layout`]). The model
+//! has [`Layout::n_states`] states (28 with one mode, 46 with four); [`StateVec`] holds the
+//! most, the unused tail zero.
 
 use crate::physics::aircraft::Aircraft;
 use crate::physics::airfoil::Airfoil;
 use crate::physics::atmosphere::{isa, Air, WindShear, G0};
-use crate::physics::blade::{self, BladeStructure, FlapMode};
+use crate::physics::blade::{self, BladeRoot, BladeStructure, FlapMode, MAX_MODES};
 use crate::physics::controls::{blade_angles, BladeAngles, Sticks};
 use crate::physics::fuselage::{Airframe, AirframeLoads, RotorWash};
 use crate::physics::rotor::{PitchInput, Rotor, RotorKinematics, RotorLoads, RotorSpec};
@@ -39,10 +43,85 @@ use crate::vocabulary::units::KNOT;
 use crate::vocabulary::{ModelError, Parameters};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
-pub const N_STATES: usize = 28;
+/// States of the model with one main-rotor flap mode (the layout of [`ix`]).
+pub const N_STATES_ONE_MODE: usize = 28;
+/// The most states a model has ([`MAX_MODES`] main-rotor modes): the length of [`StateVec`].
+pub const N_STATES: usize = N_STATES_ONE_MODE + 6 * (MAX_MODES - 1);
 pub const N_SLOW: usize = 16;
+/// Blade degrees of freedom with one main-rotor mode (three multi-blade coordinates per rotor).
 pub const N_BLADE: usize = 6;
+/// The most blade degrees of freedom ([`MAX_MODES`] main-rotor modes and the tail's one).
+pub const N_BLADE_MAX: usize = N_BLADE + 3 * (MAX_MODES - 1);
 pub type StateVec = [f64; N_STATES];
+
+/// The names of the states of the one-mode model, in the order of the module doc's table.
+#[rustfmt::skip]
+pub const STATE_NAMES_ONE_MODE: [&str; N_STATES_ONE_MODE] = [
+    "u", "v", "w", "p", "q", "r", "phi", "theta", "psi", "north", "east", "down", "lambda0", "lambda1s",
+    "lambda1c", "lambda0_tail", "q0", "q1c", "q1s", "q0_tail", "q1c_tail", "q1s_tail", "q0_dot", "q1c_dot",
+    "q1s_dot", "q0_tail_dot", "q1c_tail_dot", "q1s_tail_dot",
+];
+
+/// Where the states of a model with `modes` main-rotor flap modes are (module doc): the
+/// one-mode layout of [`ix`], then modes 2..N's coordinates and their rates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Layout {
+    pub modes: usize,
+}
+
+impl Layout {
+    /// Number of states.
+    pub fn n_states(&self) -> usize {
+        N_STATES_ONE_MODE + 6 * (self.modes - 1)
+    }
+    /// Number of blade degrees of freedom (Newmark's).
+    pub fn n_blade(&self) -> usize {
+        N_BLADE + 3 * (self.modes - 1)
+    }
+    /// First state of the main rotor's modes 2..N coordinates.
+    pub fn extra(&self) -> usize {
+        N_STATES_ONE_MODE
+    }
+    /// First state of their rates.
+    pub fn extra_rates(&self) -> usize {
+        N_STATES_ONE_MODE + 3 * (self.modes - 1)
+    }
+    /// The state of blade degree of freedom `k` (main mode 1, tail, main modes 2..N).
+    pub fn blade_q(&self, k: usize) -> usize {
+        if k < N_BLADE {
+            ix::FLAP + k
+        } else {
+            self.extra() + k - N_BLADE
+        }
+    }
+    /// The state of blade degree of freedom `k`'s rate.
+    pub fn blade_qd(&self, k: usize) -> usize {
+        if k < N_BLADE {
+            ix::FLAP_D + k
+        } else {
+            self.extra_rates() + k - N_BLADE
+        }
+    }
+    /// The main rotor's flap coordinates and rates, mode major (q0, q1c, q1s of mode 1, ...).
+    pub fn main_flap(&self, x: &[f64]) -> ([f64; 3 * MAX_MODES], [f64; 3 * MAX_MODES]) {
+        let (mut q, mut qd) = ([0.0; 3 * MAX_MODES], [0.0; 3 * MAX_MODES]);
+        let n = 3 * (self.modes - 1);
+        q[..3].copy_from_slice(&x[ix::FLAP..ix::FLAP + 3]);
+        q[3..3 + n].copy_from_slice(&x[self.extra()..self.extra() + n]);
+        qd[..3].copy_from_slice(&x[ix::FLAP_D..ix::FLAP_D + 3]);
+        qd[3..3 + n].copy_from_slice(&x[self.extra_rates()..self.extra_rates() + n]);
+        (q, qd)
+    }
+    /// The name of state `j` (as in the module doc's table; the further modes' `q0_mode2`, ...).
+    pub fn state_name(&self, j: usize) -> String {
+        const MBC: [&str; 3] = ["q0", "q1c", "q1s"];
+        if j < N_STATES_ONE_MODE {
+            return STATE_NAMES_ONE_MODE[j].to_string();
+        }
+        let (k, dot) = if j < self.extra_rates() { (j - self.extra(), "") } else { (j - self.extra_rates(), "_dot") };
+        format!("{}_mode{}{dot}", MBC[k % 3], k / 3 + 2)
+    }
+}
 
 /// Indices into the state vector.
 pub mod ix {
@@ -62,7 +141,8 @@ pub mod ix {
 pub const TAIL_NR: usize = 6;
 pub const TAIL_NW: usize = 8;
 
-/// Unknowns of the coupled acceleration system: body (6), main-rotor flap (3), tail-rotor flap (3).
+/// Unknowns of the coupled acceleration system with one main-rotor mode: body (6), main-rotor
+/// flap (3), tail-rotor flap (3); each further main-rotor mode adds three.
 const N_COUPLED: usize = 12;
 
 /// GenHel's fin blockage of the tail-rotor thrust: `hover` below `blend_speed`,
@@ -91,6 +171,8 @@ impl FinBlockage {
 /// All the fixed parts of the model, built once from the aircraft data and the parameters.
 #[derive(Debug, Clone)]
 pub struct Helicopter {
+    /// Where the states are (the number of main-rotor flap modes).
+    pub layout: Layout,
     pub main: Rotor,
     pub tail: Rotor,
     pub airframe: Airframe,
@@ -159,6 +241,18 @@ fn rigid_blade_mass(b: &crate::physics::aircraft::RigidBladeData, e: f64) -> (f6
     (b.mass_kg, b.i_beta_kg_m2 + 2.0 * e * b.s_beta_kg_m + e * e * b.mass_kg)
 }
 
+/// The root of the elastic blade that `blade_root` (0 clamped, 1 hinged) names, for the aircraft
+/// file's main rotor: hinged at its flap hinge offset with its hinge spring (docs/model.md §3).
+pub fn blade_root(p: &Parameters, a: &Aircraft) -> BladeRoot {
+    match p.blade_root {
+        0 => BladeRoot::Clamped,
+        _ => BladeRoot::Hinged {
+            offset: a.main_rotor.hinge_offset_m,
+            spring: a.main_rotor.rigid_blade.spring_n_m_per_rad,
+        },
+    }
+}
+
 /// Blade structure of the aircraft file in the blade module's form.
 pub fn blade_structure(a: &Aircraft) -> BladeStructure {
     BladeStructure {
@@ -176,26 +270,32 @@ impl Helicopter {
         let mr = &a.main_rotor;
         let omega = p.rotor_speed;
         let bs = blade_structure(a);
-        let mode: FlapMode = if p.elastic_blade {
-            blade::elastic_mode(&bs, omega, p.blade_frequency, blade::DEFAULT_ELEMENTS).map_err(|e| match e {
-                blade::BladeError::BelowFloor { requested, floor } => ModelError::ParameterOutOfRange {
-                    name: "blade_frequency",
-                    value: requested,
-                    min: floor * (1.0 + 1e-3),
-                    max: f64::INFINITY,
-                },
-                other => ModelError::Blade(other.to_string()),
-            })?
+        // the elastic blade's modes (docs/model.md §3): `blade_modes` rotating FE modes with the
+        // root of `blade_root`, the tuned mode at `blade_frequency` (0: the blade's own EI)
+        let modes: Vec<FlapMode> = if p.elastic_blade {
+            let root = blade_root(p, a);
+            blade::flap_modes(&bs, root, omega, p.blade_frequency, p.blade_modes as usize, blade::DEFAULT_ELEMENTS)
+                .map_err(|e| match e {
+                    blade::BladeError::Unattainable { requested, min, max, .. } => ModelError::ParameterOutOfRange {
+                        name: "blade_frequency",
+                        value: requested,
+                        min,
+                        max: max.unwrap_or(f64::INFINITY),
+                    },
+                    other => ModelError::Blade(other.to_string()),
+                })?
+                .modes
         } else {
-            blade::rigid_mode(
+            vec![blade::rigid_mode(
                 mr.hinge_offset_m,
                 mr.radius_m,
                 omega,
                 mr.rigid_blade.s_beta_kg_m,
                 mr.rigid_blade.i_beta_kg_m2,
                 mr.rigid_blade.spring_n_m_per_rad,
-            )
+            )]
         };
+        let layout = Layout { modes: modes.len() };
         // the blade's mass and inertia about the rotor centre: from the distribution for the
         // elastic blade (consistent with its modal integrals), from the rigid blade's data
         // (m_b, Sβ, Iβ about the hinge) for the articulated one
@@ -230,7 +330,7 @@ impl Helicopter {
             delta3: mr.delta3_deg.to_radians(),
             swash_phase: mr.swashplate_phase_deg.to_radians(),
             uniform_inflow: false,
-            mode,
+            modes,
             damping_ratio: mr.structural_damping_ratio,
             i_rr,
             blade_mass,
@@ -268,7 +368,7 @@ impl Helicopter {
             delta3: tr.delta3_deg.to_radians(),
             swash_phase: 0.0,
             uniform_inflow: true,
-            mode: tail_mode,
+            modes: vec![tail_mode],
             damping_ratio: 0.0,
             i_rr: tail_mass.1,
             blade_mass: tail_mass.0,
@@ -293,6 +393,7 @@ impl Helicopter {
         }
         let fb = &tr.fin_blockage;
         Ok(Helicopter {
+            layout,
             main,
             tail,
             airframe: Airframe::new(a),
@@ -373,55 +474,46 @@ impl Helicopter {
         let (phi, theta) = (x[6], x[7]);
         // the fin blocks part of the tail rotor's thrust (its aerodynamic force)
         tail.aero_force *= self.fin_blockage.factor(&v_air);
+        let lay = self.layout;
+        let (qm, qdm) = lay.main_flap(x);
 
         let wash = RotorWash {
             v_induced: x[ix::LAM] * self.main.tip_speed(),
             skew_deg: main.skew.to_degrees(),
-            a1f_deg: -(self.main.dphi_tip * x[ix::FLAP + 1]).to_degrees(),
+            a1f_deg: -self.main.tip_flap(&qm)[1].to_degrees(),
             shaft_up: self.main.frame.row(2).transpose(),
         };
         let airspeed = v_air.norm();
         let veq_kt = airspeed * (air.density / 1.225).sqrt() / KNOT;
         let af = self.airframe.loads(&v_air, &rates, air.density, &wash, sticks.collective, veq_kt);
 
-        // the coupled accelerations (docs/model.md §7): airframe rows, then each rotor's
-        // generalized mass and known loads mapped through its hub
-        let mut m = SMatrix::<f64, N_COUPLED, N_COUPLED>::zeros();
-        let mut g = SVector::<f64, N_COUPLED>::zeros();
-        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&(Matrix3::identity() * self.airframe_mass));
-        m.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.inertia);
-        g.fixed_rows_mut::<3>(0).copy_from(&(af.force + (g_b - rates.cross(&vb)) * self.airframe_mass));
-        g.fixed_rows_mut::<3>(3).copy_from(&(af.moment - rates.cross(&(self.inertia * rates))));
-        let flap = |i: usize| &x[i..i + 3];
-        for (rotor, loads, off, q) in [(&self.main, &main, 6, ix::FLAP), (&self.tail, &tail, 9, ix::FLAP_T)] {
-            let mr = rotor.mass_matrix(flap(q));
-            let known = rotor.known_loads(loads);
-            let tm = &rotor.hub_map;
-            let m_yy = mr.fixed_view::<6, 6>(0, 0);
-            let m_yq = mr.fixed_view::<6, 3>(0, 6);
-            let tt_myq = tm.transpose() * m_yq;
-            let mut body = m.fixed_view_mut::<6, 6>(0, 0);
-            body += tm.transpose() * m_yy * tm;
-            m.fixed_view_mut::<6, 3>(0, off).copy_from(&tt_myq);
-            m.fixed_view_mut::<3, 6>(off, 0).copy_from(&tt_myq.transpose());
-            m.fixed_view_mut::<3, 3>(off, off).copy_from(&mr.fixed_view::<3, 3>(6, 6));
-            let mut gb = g.fixed_rows_mut::<6>(0);
-            gb += tm.transpose() * known.fixed_rows::<6>(0);
-            g.fixed_rows_mut::<3>(off).copy_from(&known.fixed_rows::<3>(6));
-        }
-        // the generalized mass is symmetric positive definite for any physical data; a
-        // non-finite state makes every derivative NaN (the integrators refuse it)
-        let acc = match m.cholesky() {
-            Some(c) => c.solve(&g),
-            None => SVector::<f64, N_COUPLED>::repeat(f64::NAN),
+        // the coupled accelerations (docs/model.md §7, §9), one monomorphic solve per size
+        let known_body = [
+            af.force + (g_b - rates.cross(&vb)) * self.airframe_mass,
+            af.moment - rates.cross(&(self.inertia * rates)),
+        ];
+        let q_t = &x[ix::FLAP_T..ix::FLAP_T + 3];
+        let acc = match lay.modes {
+            1 => self.coupled::<N_COUPLED>(&known_body, &main, &tail, &qm, q_t),
+            2 => self.coupled::<{ N_COUPLED + 3 }>(&known_body, &main, &tail, &qm, q_t),
+            3 => self.coupled::<{ N_COUPLED + 6 }>(&known_body, &main, &tail, &qm, q_t),
+            _ => self.coupled::<{ N_COUPLED + 9 }>(&known_body, &main, &tail, &qm, q_t),
         };
-        let body_acc = acc.fixed_rows::<6>(0).into_owned();
-        for (rotor, loads, off, q) in [(&self.main, &mut main, 6, ix::FLAP), (&self.tail, &mut tail, 9, ix::FLAP_T)] {
+        let body_acc = SVector::<f64, 6>::from_column_slice(&acc[..6]);
+        let n = 3 * lay.modes;
+        let mut qdd_main = [0.0; 3 * MAX_MODES];
+        qdd_main[..3].copy_from_slice(&acc[6..9]);
+        qdd_main[3..n].copy_from_slice(&acc[12..9 + n]);
+        let qdd_tail = [acc[9], acc[10], acc[11]];
+        let qd_t = &x[ix::FLAP_TD..ix::FLAP_TD + 3];
+        for (rotor, loads, q, qd, qdd) in [
+            (&self.main, &mut main, &qm[..n], &qdm[..n], &qdd_main[..n]),
+            (&self.tail, &mut tail, q_t, qd_t, &qdd_tail[..]),
+        ] {
             let y = rotor.hub_map * body_acc;
-            let qdd = [acc[off], acc[off + 1], acc[off + 2]];
             let hub_acc = Vector3::new(y[0], y[1], y[2]);
             let wdot = Vector3::new(y[3], y[4], y[5]);
-            rotor.complete(loads, flap(q), flap(q + N_BLADE), &hub_acc, &wdot, &qdd);
+            rotor.complete(loads, q, qd, &hub_acc, &wdot, qdd);
         }
         let (fm, mm) = self.main.body_loads(&main);
 
@@ -440,8 +532,11 @@ impl Helicopter {
         dx[ix::LAM_T] = tail.lambda_rate[0];
         dx[ix::FLAP..ix::FLAP + 3].copy_from_slice(&x[ix::FLAP_D..ix::FLAP_D + 3]);
         dx[ix::FLAP_T..ix::FLAP_T + 3].copy_from_slice(&x[ix::FLAP_TD..ix::FLAP_TD + 3]);
-        dx[ix::FLAP_D..ix::FLAP_D + 3].copy_from_slice(&main.q_acc);
-        dx[ix::FLAP_TD..ix::FLAP_TD + 3].copy_from_slice(&tail.q_acc);
+        dx[ix::FLAP_D..ix::FLAP_D + 3].copy_from_slice(&main.q_acc[..3]);
+        dx[ix::FLAP_TD..ix::FLAP_TD + 3].copy_from_slice(&tail.q_acc[..3]);
+        let (e, ed) = (lay.extra(), lay.extra_rates());
+        dx[e..ed].copy_from_slice(&x[ed..ed + n - 3]);
+        dx[ed..ed + n - 3].copy_from_slice(&main.q_acc[3..n]);
         Eval {
             dx,
             main,
@@ -454,6 +549,58 @@ impl Helicopter {
             airspeed,
             density: air.density,
         }
+    }
+
+    /// The body's and the flap modes' accelerations from the coupled system `M(q) ẍ = g(x)` of
+    /// `NC` unknowns (docs/model.md §7, §9): the airframe's rows (its mass and inertia, the known
+    /// loads `known_body`), then each rotor's generalized mass and known loads mapped through its
+    /// hub. Unknowns: the body's (6), main mode 1 (3), the tail's (3), main modes 2.. (3 each).
+    fn coupled<const NC: usize>(
+        &self,
+        known_body: &[Vector3<f64>; 2],
+        main: &RotorLoads,
+        tail: &RotorLoads,
+        q_main: &[f64],
+        q_tail: &[f64],
+    ) -> [f64; N_COUPLED + 3 * (MAX_MODES - 1)] {
+        let mut m = SMatrix::<f64, NC, NC>::zeros();
+        let mut g = SVector::<f64, NC>::zeros();
+        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&(Matrix3::identity() * self.airframe_mass));
+        m.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.inertia);
+        g.fixed_rows_mut::<3>(0).copy_from(&known_body[0]);
+        g.fixed_rows_mut::<3>(3).copy_from(&known_body[1]);
+        let main_offset = |i: usize| if i == 0 { 6 } else { N_COUPLED + 3 * (i - 1) };
+        let tail_offset = |_: usize| 9;
+        for (rotor, loads, q, offset) in [
+            (&self.main, main, q_main, &main_offset as &dyn Fn(usize) -> usize),
+            (&self.tail, tail, q_tail, &tail_offset),
+        ] {
+            let m_yy = rotor.hub_mass(q);
+            let (known, rows) = rotor.known_loads(loads);
+            let tm = &rotor.hub_map;
+            let mut body = m.fixed_view_mut::<6, 6>(0, 0);
+            body += tm.transpose() * m_yy * tm;
+            for i in 0..rotor.n_modes() {
+                let off = offset(i);
+                let tt_myq = tm.transpose() * rotor.flap_coupling(i);
+                m.fixed_view_mut::<6, 3>(0, off).copy_from(&tt_myq);
+                m.fixed_view_mut::<3, 6>(off, 0).copy_from(&tt_myq.transpose());
+                let w = rotor.flap_mass(i);
+                for j in 0..3 {
+                    m[(off + j, off + j)] = w[j];
+                    g[off + j] = rows[3 * i + j];
+                }
+            }
+            let mut gb = g.fixed_rows_mut::<6>(0);
+            gb += tm.transpose() * known;
+        }
+        // the generalized mass is symmetric positive definite for any physical data; a
+        // non-finite state makes every derivative NaN (the integrators refuse it)
+        let mut out = [f64::NAN; N_COUPLED + 3 * (MAX_MODES - 1)];
+        if let Some(c) = m.cholesky() {
+            out[..NC].copy_from_slice(c.solve(&g).as_slice());
+        }
+        out
     }
 
     /// What both rotors are called with at a state: the air data (ISA and wind, docs/model.md §8),
@@ -494,13 +641,9 @@ impl Helicopter {
     /// modes' loads depend on.
     fn rotor_part(&self, x: &StateVec, sticks: &Sticks, wind_ext: &Vector3<f64>, shear: bool) -> RotorPart {
         let r = self.rotor_inputs(x, sticks, wind_ext, shear);
-        let main = self.main.loads(
-            &r.main,
-            &r.main_pitch,
-            &x[ix::FLAP..ix::FLAP + 3],
-            &x[ix::FLAP_D..ix::FLAP_D + 3],
-            &x[ix::LAM..ix::LAM + 3],
-        );
+        let (q, qd) = self.layout.main_flap(x);
+        let n = 3 * self.layout.modes;
+        let main = self.main.loads(&r.main, &r.main_pitch, &q[..n], &qd[..n], &x[ix::LAM..ix::LAM + 3]);
         let lam_t = [x[ix::LAM_T], 0.0, 0.0];
         let tail = self.tail.loads(
             &r.tail,
@@ -510,6 +653,12 @@ impl Helicopter {
             &lam_t,
         );
         RotorPart { main, tail, angles: r.angles, air: r.air, v_air: r.v_air, g_b: r.g_b, c_bn: r.c_bn }
+    }
+
+    /// The main rotor's tip-path-plane angles (β0, β1c, β1s) = `Σ_i φ_i'(R) (q0, q1c, q1s)_i` at a
+    /// state, rad (the outputs `beta0, beta1c, beta1s`; docs/model.md §3).
+    pub fn tip_path(&self, x: &[f64]) -> [f64; 3] {
+        self.main.tip_flap(&self.layout.main_flap(x).0)
     }
 
     /// The generalized flap loads of both rotors at a state, as [`Helicopter::blade_loads`] of
@@ -522,30 +671,49 @@ impl Helicopter {
         sticks: &Sticks,
         wind_ext: &Vector3<f64>,
         shear: bool,
-    ) -> [f64; N_BLADE] {
-        Self::blade_loads(&self.eval_shear(0.0, x, sticks, wind_ext, shear))
+    ) -> [f64; N_BLADE_MAX] {
+        self.blade_loads(&self.eval_shear(0.0, x, sticks, wind_ext, shear))
     }
 
-    /// Generalized flap loads of both rotors (Q of main then tail), the load of the Newmark
-    /// system `M z̈ + C ż + K z = Q(z, ż, y)` (docs/model.md §3, §11): `Q = M q̈ + C q̇ + K q` with
-    /// the coupled flap accelerations q̈, so that Newmark follows the coupled system.
-    pub fn blade_loads(e: &Eval) -> [f64; N_BLADE] {
-        let mut q = [0.0; N_BLADE];
-        q[..3].copy_from_slice(&e.main.q_modal);
-        q[3..].copy_from_slice(&e.tail.q_modal);
+    /// Generalized flap loads of both rotors in Newmark's order (main mode 1, tail, main modes
+    /// 2..N; the first [`Layout::n_blade`] used), the load of the Newmark system
+    /// `M z̈ + C ż + K z = Q(z, ż, y)` (docs/model.md §3, §11): `Q = M q̈ + C q̇ + K q` with the
+    /// coupled flap accelerations q̈, so that Newmark follows the coupled system.
+    pub fn blade_loads(&self, e: &Eval) -> [f64; N_BLADE_MAX] {
+        let mut q = [0.0; N_BLADE_MAX];
+        let n = 3 * self.layout.modes;
+        q[..3].copy_from_slice(&e.main.q_modal[..3]);
+        q[3..6].copy_from_slice(&e.tail.q_modal[..3]);
+        q[6..3 + n].copy_from_slice(&e.main.q_modal[3..n]);
         q
     }
 
-    /// Block-diagonal `M, C, K` (row-major 6×6) of the two rotors' multi-blade flap equations.
-    pub fn blade_matrices(&self) -> ([f64; 36], [f64; 36], [f64; 36]) {
-        let mut out = ([0.0; 36], [0.0; 36], [0.0; 36]);
-        for (b, rotor) in [(0usize, &self.main), (3, &self.tail)] {
-            let (m, c, k) = rotor.mbc_matrices();
+    /// The flap accelerations of an evaluation in Newmark's order (see [`Helicopter::blade_loads`]).
+    pub fn blade_accelerations(&self, e: &Eval) -> [f64; N_BLADE_MAX] {
+        let mut a = [0.0; N_BLADE_MAX];
+        let n = 3 * self.layout.modes;
+        a[..3].copy_from_slice(&e.main.q_acc[..3]);
+        a[3..6].copy_from_slice(&e.tail.q_acc[..3]);
+        a[6..3 + n].copy_from_slice(&e.main.q_acc[3..n]);
+        a
+    }
+
+    /// Block-diagonal `M, C, K` (row-major, [`Layout::n_blade`]² each) of the two rotors'
+    /// multi-blade flap equations, one 3×3 block per mode in Newmark's order.
+    pub fn blade_matrices(&self) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        let nb = self.layout.n_blade();
+        let mut out = (vec![0.0; nb * nb], vec![0.0; nb * nb], vec![0.0; nb * nb]);
+        let mut blocks = vec![(0usize, &self.main, 0usize), (3, &self.tail, 0)];
+        for i in 1..self.layout.modes {
+            blocks.push((N_BLADE + 3 * (i - 1), &self.main, i));
+        }
+        for (b, rotor, mode) in blocks {
+            let (m, c, k) = rotor.mbc_matrices(mode);
             for i in 0..3 {
                 for j in 0..3 {
-                    out.0[(b + i) * 6 + b + j] = m[i * 3 + j];
-                    out.1[(b + i) * 6 + b + j] = c[i * 3 + j];
-                    out.2[(b + i) * 6 + b + j] = k[i * 3 + j];
+                    out.0[(b + i) * nb + b + j] = m[i * 3 + j];
+                    out.1[(b + i) * nb + b + j] = c[i * 3 + j];
+                    out.2[(b + i) * nb + b + j] = k[i * 3 + j];
                 }
             }
         }

@@ -35,7 +35,8 @@
 //! `F_in = −Nb m_b Ã − ω̇ × P − ω × (ω × P) − 2ω × P' − Nb S0 q̈0 k`,
 //! `M_in = −P × Ã − J ω̇ − ω × (J ω) − 2Nb⟨∫m ρ × (ω × ρ')⟩ + Nb S1 ⟨e_t (q̈ + Ω² q)⟩`.
 //! The terms in the unknown accelerations (`Ã`'s `V̇ + ω̇ × r_h`, `ω̇`, `q̈`) form the rotor's
-//! symmetric 9×9 generalized mass ([`Rotor::mass_matrix`]); [`crate::physics::helicopter`]
+//! symmetric `(6 + 3N)²` generalized mass (N modes: [`Rotor::hub_mass`], [`Rotor::flap_coupling`],
+//! [`Rotor::flap_mass`]); [`crate::physics::helicopter`]
 //! solves them with the airframe's as one system. When the blades' mass is part of the
 //! airframe's data (point masses at the hub, `mass_in_airframe`), `−Nb m_b Ã` is the airframe's.
 //!
@@ -46,9 +47,16 @@
 //! `q̈1s = Q1s/M* + 2Ω q̇1c − (ω² − Ω²) q1s − 2ζω (q̇1s − Ω q1c)`,
 //! where Q holds the aerodynamic and the known inertial forcing; the unknown accelerations add
 //! `−S0 â_z/M*` to q̈0, `+S1 ω̇_y/M*` to q̈1c and `−S1 ω̇_x/M*` to q̈1s.
+//!
+//! ## Several flap modes (docs/model.md §3)
+//! With N modes `w = Σ φ_i(r) q_i`, each with three multi-blade coordinates (mode major:
+//! q0, q1c, q1s of mode 1, then mode 2, ...). The element kinematics sum the modes; each mode
+//! has the equations above with its own `M*_i, S0_i, S1_i, ω_i` and its modal forces
+//! `Σ φ_i f_z`; the hub loads sum the modes' `S0_i q_i`, `S1_i q_i`, `M*_i q_i²` (the modes are
+//! orthogonal in the blade's mass: `∫mφ_iφ_j = 0`, kept diagonal).
 
 use crate::physics::airfoil::Airfoil;
-use crate::physics::blade::FlapMode;
+use crate::physics::blade::{FlapMode, MAX_MODES};
 use crate::physics::inflow::{pitt_peters_rates, InflowForcing};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use std::f64::consts::PI;
@@ -69,7 +77,9 @@ pub struct Rotor {
     pub tan_delta3: f64,
     pub swash_phase: f64,
     pub uniform_inflow: bool,
-    pub mode: FlapMode,
+    /// The flap modes (1 to [`MAX_MODES`]; the tail rotor's one rigid mode), each normalised
+    /// `φ_i(R) = R − e`, orthogonal in the blade's mass (docs/model.md §3).
+    pub modes: Vec<FlapMode>,
     pub damping_ratio: f64,
     /// ∫ m r² dr over the blade, kg m² (the rotor's rigid inertia per blade).
     pub i_rr: f64,
@@ -90,9 +100,13 @@ pub struct Rotor {
     /// padded with weightless copies).
     chunks: Vec<ElementChunk>,
     pub dr: f64,
-    /// Slope φ' at the tip (tip-path-plane angle = φ'(R) q) and at the root (δ3 coupling).
+    /// Slope φ' of the first mode at the tip (tip-path-plane angle = Σ φ_i'(R) q_i) and at the
+    /// root (δ3 coupling).
     pub dphi_tip: f64,
     pub dphi_root: f64,
+    /// φ_i'(R) and φ_i'(root) of every mode (the first [`Rotor::n_modes`] are used).
+    pub dphi_tips: [f64; MAX_MODES],
+    pub dphi_roots: [f64; MAX_MODES],
 }
 
 /// How many blade elements the summation processes together. The loop is written lane by lane
@@ -111,8 +125,8 @@ type V = wide::f64x4;
 struct ElementChunk {
     r: V,
     r_over_r: V,
-    phi: V,
-    dphi: V,
+    phi: [V; MAX_MODES],
+    dphi: [V; MAX_MODES],
     twist: V,
     c: V,
     s: V,
@@ -127,8 +141,8 @@ struct ElementChunk {
 struct ElementData {
     r: f64,
     r_over_r: f64,
-    phi: f64,
-    dphi: f64,
+    phi: [f64; MAX_MODES],
+    dphi: [f64; MAX_MODES],
     twist: f64,
     c: f64,
     s: f64,
@@ -139,13 +153,13 @@ struct ElementData {
 }
 
 /// The sums of the blade-element loop (aerodynamic parts only): force and moment about the
-/// hub in the rotor frame, modal forces Σφ f_z (·1, ·cos ψ, ·sin ψ), lift moments Σ r f_z
-/// (·sin ψ, ·cos ψ).
+/// hub in the rotor frame, modal forces Σφ_i f_z (·1, ·cos ψ, ·sin ψ) of each mode i (mode
+/// major), lift moments Σ r f_z (·sin ψ, ·cos ψ).
 #[derive(Debug, Clone, Copy)]
 struct BladeSums {
     f_tot: Vector3<f64>,
     m_tot: Vector3<f64>,
-    qm: [f64; 3],
+    qm: [f64; 3 * MAX_MODES],
     cs: f64,
     cc: f64,
 }
@@ -195,13 +209,14 @@ pub struct RotorLoads {
     /// Drive torque (positive in the direction of rotation), N m.
     pub torque: f64,
     /// The generalized load of the multi-blade system `M q̈ + C q̇ + K q = Q`
-    /// ([`Rotor::mbc_matrices`]) that gives the flap accelerations `q_acc`, N m.
-    pub q_modal: [f64; 3],
-    /// Flap accelerations (q̈0, q̈1c, q̈1s), 1/s².
-    pub q_acc: [f64; 3],
+    /// ([`Rotor::mbc_matrices`]) that gives the flap accelerations `q_acc`, N m; mode major
+    /// (q0, q1c, q1s of mode 1, then mode 2, ...), the first `3 n_modes` used.
+    pub q_modal: [f64; 3 * MAX_MODES],
+    /// Flap accelerations (q̈0, q̈1c, q̈1s of each mode), 1/s².
+    pub q_acc: [f64; 3 * MAX_MODES],
     /// The flap accelerations with the unknown accelerations zero (the right-hand side of the
     /// coupled flap rows), 1/s².
-    pub q_acc_known: [f64; 3],
+    pub q_acc_known: [f64; 3 * MAX_MODES],
     /// Inflow rates (λ̇0, λ̇1s, λ̇1c), 1/s.
     pub lambda_rate: [f64; 3],
     pub forcing: InflowForcing,
@@ -227,7 +242,8 @@ pub struct RotorSpec<'a> {
     pub delta3: f64,
     pub swash_phase: f64,
     pub uniform_inflow: bool,
-    pub mode: FlapMode,
+    /// The flap modes, 1 to [`MAX_MODES`] (see [`Rotor::modes`]).
+    pub modes: Vec<FlapMode>,
     pub damping_ratio: f64,
     /// ∫ m r² dr of one blade, kg m².
     pub i_rr: f64,
@@ -257,11 +273,21 @@ impl Rotor {
         if r1 < s.radius {
             segments.push((0.5 * (r1 + s.radius), (s.radius - r1) / dr, 0.0));
         }
-        let span: Vec<(f64, f64, f64, f64, f64, f64)> = segments
+        assert!(!s.modes.is_empty() && s.modes.len() <= MAX_MODES, "1 to MAX_MODES flap modes");
+        let per_mode = |f: &dyn Fn(&FlapMode) -> f64| {
+            let mut out = [0.0; MAX_MODES];
+            for (o, m) in out.iter_mut().zip(&s.modes) {
+                *o = f(m);
+            }
+            out
+        };
+        type Span = (f64, [f64; MAX_MODES], [f64; MAX_MODES], f64, f64, f64);
+        let span: Vec<Span> = segments
             .iter()
             .map(|&(r, width, lift)| {
                 let h = 0.5 * width * dr;
-                (r, s.mode.phi(r), s.mode.dphi(r), (s.twist)((r - h) / s.radius, (r + h) / s.radius), width, lift)
+                let twist = (s.twist)((r - h) / s.radius, (r + h) / s.radius);
+                (r, per_mode(&|m| m.phi(r)), per_mode(&|m| m.dphi(r)), twist, width, lift)
             })
             .collect();
         let mut elements = Vec::with_capacity(span.len() * s.nw);
@@ -293,24 +319,26 @@ impl Rotor {
         let chunks = elements
             .chunks_exact(LANES)
             .map(|e| {
-                let lane = |f: fn(&ElementData) -> f64| V::from_array([f(&e[0]), f(&e[1]), f(&e[2]), f(&e[3])]);
+                let lane = |f: &dyn Fn(&ElementData) -> f64| V::from_array([f(&e[0]), f(&e[1]), f(&e[2]), f(&e[3])]);
+                let modes = |f: fn(&ElementData, usize) -> f64| core::array::from_fn(|i| lane(&|d| f(d, i)));
                 ElementChunk {
-                    r: lane(|d| d.r),
-                    r_over_r: lane(|d| d.r_over_r),
-                    phi: lane(|d| d.phi),
-                    dphi: lane(|d| d.dphi),
-                    twist: lane(|d| d.twist),
-                    c: lane(|d| d.c),
-                    s: lane(|d| d.s),
-                    cp: lane(|d| d.cp),
-                    sp: lane(|d| d.sp),
-                    weight: lane(|d| d.weight),
-                    lift: lane(|d| d.lift),
+                    r: lane(&|d| d.r),
+                    r_over_r: lane(&|d| d.r_over_r),
+                    phi: modes(|d, i| d.phi[i]),
+                    dphi: modes(|d, i| d.dphi[i]),
+                    twist: lane(&|d| d.twist),
+                    c: lane(&|d| d.c),
+                    s: lane(&|d| d.s),
+                    cp: lane(&|d| d.cp),
+                    sp: lane(&|d| d.sp),
+                    weight: lane(&|d| d.weight),
+                    lift: lane(&|d| d.lift),
                 }
             })
             .collect();
-        let dphi_tip = s.mode.dphi(s.radius);
-        let dphi_root = if s.mode.is_rigid() { 1.0 } else { s.mode.dphi(s.mode.root + 1e-6) };
+        let dphi_tips = per_mode(&|m| m.dphi(s.radius));
+        let dphi_roots = per_mode(&|m| if m.is_rigid() { 1.0 } else { m.dphi(m.root + 1e-6) });
+        let (dphi_tip, dphi_root) = (dphi_tips[0], dphi_roots[0]);
         let skew = |r: &Vector3<f64>| Matrix3::new(0.0, -r.z, r.y, r.z, 0.0, -r.x, -r.y, r.x, 0.0);
         let mut hub_map = SMatrix::<f64, 6, 6>::zeros();
         hub_map.fixed_view_mut::<3, 3>(0, 0).copy_from(&frame);
@@ -340,7 +368,9 @@ impl Rotor {
             dr,
             dphi_tip,
             dphi_root,
-            mode: s.mode,
+            dphi_tips,
+            dphi_roots,
+            modes: s.modes,
         }
     }
 
@@ -364,11 +394,27 @@ impl Rotor {
         self.omega * self.radius
     }
 
-    /// The constant multi-blade structural matrices `M, C, K` (row-major 3×3, see the module
-    /// doc), so that `M q̈ + C q̇ + K q = Q` (docs/model.md §3).
-    pub fn mbc_matrices(&self) -> ([f64; 9], [f64; 9], [f64; 9]) {
-        let ms = self.mode.m_star;
-        let (w, o, z) = (self.mode.omega, self.omega, self.damping_ratio);
+    /// Number of flap modes.
+    pub fn n_modes(&self) -> usize {
+        self.modes.len()
+    }
+
+    /// `Σ_i f(i)` over the modes, the first term first (one mode: `f(0)` itself).
+    fn msum(&self, f: impl Fn(usize) -> f64) -> f64 {
+        (1..self.modes.len()).fold(f(0), |a, i| a + f(i))
+    }
+
+    /// `Σ_i f(i)` of vectors over the modes, the first term first.
+    fn vsum(&self, f: impl Fn(usize) -> Vector3<f64>) -> Vector3<f64> {
+        (1..self.modes.len()).fold(f(0), |a, i| a + f(i))
+    }
+
+    /// The constant multi-blade structural matrices `M, C, K` of mode `i` (row-major 3×3, see
+    /// the module doc), so that `M q̈ + C q̇ + K q = Q` (docs/model.md §3); the rotor's are block
+    /// diagonal in the modes (orthogonal in the blade's mass and stiffness).
+    pub fn mbc_matrices(&self, i: usize) -> ([f64; 9], [f64; 9], [f64; 9]) {
+        let ms = self.modes[i].m_star;
+        let (w, o, z) = (self.modes[i].omega, self.omega, self.damping_ratio);
         let c2 = 2.0 * z * w;
         let m = [ms, 0.0, 0.0, 0.0, ms, 0.0, 0.0, 0.0, ms];
         let c = [ms * c2, 0.0, 0.0, 0.0, ms * c2, ms * 2.0 * o, 0.0, -ms * 2.0 * o, ms * c2];
@@ -379,33 +425,56 @@ impl Rotor {
     /// Loads of the rotor at one instant: blade-element summation, modal forces, flap
     /// accelerations, hub loads and inflow rates (docs/model.md §3-5), for the hub's known
     /// motion (see [`RotorLoads`]).
-    /// `q`, `qd`: multi-blade flap coordinates and rates (q0, q1c, q1s); `lam`: (λ0, λ1s, λ1c).
+    /// `q`, `qd`: multi-blade flap coordinates and rates, mode major (q0, q1c, q1s of mode 1,
+    /// then mode 2, ...; `3 n_modes` each); `lam`: (λ0, λ1s, λ1c).
     pub fn loads(&self, kin: &RotorKinematics, pitch: &PitchInput, q: &[f64], qd: &[f64], lam: &[f64]) -> RotorLoads {
-        // the airfoil's `match` hoisted out of the element loop: one monomorphic loop per model
-        let sums = match &self.airfoil {
-            Airfoil::Tables { grid, cd_increment } => {
-                let inc = *cd_increment;
-                self.blade_sums(kin, pitch, q, qd, lam, |alpha, mach| Airfoil::tables_lanes(grid, inc, alpha, mach))
-            }
-            Airfoil::Linear { a, cl_max, d0, d1, d2 } => {
-                let (a, cl_max, d0, d1, d2) = (*a, *cl_max, *d0, *d1, *d2);
-                self.blade_sums(kin, pitch, q, qd, lam, |alpha, _| Airfoil::linear_lanes(a, cl_max, d0, d1, d2, alpha))
-            }
+        // one monomorphic element loop per number of modes
+        let sums = match self.modes.len() {
+            1 => self.sums_of::<1>(kin, pitch, q, qd, lam),
+            2 => self.sums_of::<2>(kin, pitch, q, qd, lam),
+            3 => self.sums_of::<3>(kin, pitch, q, qd, lam),
+            _ => self.sums_of::<4>(kin, pitch, q, qd, lam),
         };
         self.finish_loads(kin, q, qd, lam, sums)
     }
 
+    /// [`Rotor::blade_sums`] with `NM` modes and the rotor's airfoil.
+    fn sums_of<const NM: usize>(
+        &self,
+        kin: &RotorKinematics,
+        pitch: &PitchInput,
+        q: &[f64],
+        qd: &[f64],
+        lam: &[f64],
+    ) -> BladeSums {
+        // the airfoil's `match` hoisted out of the element loop: one monomorphic loop per model
+        match &self.airfoil {
+            Airfoil::Tables { grid, cd_increment } => {
+                let inc = *cd_increment;
+                self.blade_sums::<NM, _>(kin, pitch, q, qd, lam, |alpha, mach| {
+                    Airfoil::tables_lanes(grid, inc, alpha, mach)
+                })
+            }
+            Airfoil::Linear { a, cl_max, d0, d1, d2 } => {
+                let (a, cl_max, d0, d1, d2) = (*a, *cl_max, *d0, *d1, *d2);
+                self.blade_sums::<NM, _>(kin, pitch, q, qd, lam, |alpha, _| {
+                    Airfoil::linear_lanes(a, cl_max, d0, d1, d2, alpha)
+                })
+            }
+        }
+    }
+
     /// The blade-element summation over all Nr × Nw elements with the section coefficients
     /// `coeff(α, M)` of [`LANES`] elements at a time (docs/model.md §4; the equations in the module
-    /// doc). Per element: flap `w = φ q_j`, slope `β = φ' q_j`, rate `ẇ = φ q̇_j` with the
-    /// rotating-frame `q_j = q0 + q1c cos ψ + q1s sin ψ`; velocity `V_el`; `U_T`, `U_P`; α, M;
-    /// lift and drag; the element force `f = F_t e_t + F_n n` and its moment `ρ × f`. The
-    /// inertial modal forces of each station are added in closed form by the caller
-    /// ([`Rotor::finish_loads`]). Written without branches in the element loop, except the
-    /// rare exact fallbacks (|β| ≥ 0.3 rad: libm sin/cos; the linear airfoil beyond stall),
-    /// decided per chunk.
+    /// doc), for `NM` flap modes. Per element: flap `w = Σ φ_i q_ij`, slope `β = Σ φ_i' q_ij`,
+    /// rate `ẇ = Σ φ_i q̇_ij` with the rotating-frame `q_ij = q0_i + q1c_i cos ψ + q1s_i sin ψ`;
+    /// velocity `V_el`; `U_T`, `U_P`; α, M; lift and drag; the element force
+    /// `f = F_t e_t + F_n n` and its moment `ρ × f`. The inertial modal forces of each station are
+    /// added in closed form by the caller ([`Rotor::finish_loads`]). Written without branches in
+    /// the element loop, except the rare exact fallbacks (|β| ≥ 0.3 rad: libm sin/cos; the linear
+    /// airfoil beyond stall), decided per chunk.
     #[inline]
-    fn blade_sums<C: Fn(V, V) -> (V, V)>(
+    fn blade_sums<const NM: usize, C: Fn(V, V) -> (V, V)>(
         &self,
         kin: &RotorKinematics,
         pitch: &PitchInput,
@@ -422,21 +491,33 @@ impl Rotor {
         let half_rho_c_dr = 0.5 * kin.density * self.chord * self.dr;
         let inv_a = 1.0 / kin.speed_of_sound;
         let k = V::splat;
-        let (q0, q1, q2) = (k(q[0]), k(q[1]), k(q[2]));
-        let (qd0, qd1, qd2) = (k(qd[0]), k(qd[1] + om * q[2]), k(qd[2] - om * q[1]));
-        let theta_root = self.tan_delta3 * self.dphi_root;
+        // per mode: (q0, q1c, q1s) and the rotating-frame rate's harmonics
+        let qm: [[V; 3]; NM] = core::array::from_fn(|i| [k(q[3 * i]), k(q[3 * i + 1]), k(q[3 * i + 2])]);
+        let qdm: [[V; 3]; NM] = core::array::from_fn(|i| {
+            [k(qd[3 * i]), k(qd[3 * i + 1] + om * q[3 * i + 2]), k(qd[3 * i + 2] - om * q[3 * i + 1])]
+        });
+        let theta_root: [f64; NM] = core::array::from_fn(|i| self.tan_delta3 * self.dphi_roots[i]);
         let zero = V::splat(0.0);
-        // lane-wise accumulators: force, moment, Σφf_z·(1, c, s), Σ r f_z·(s, c)
-        let mut acc = [zero; 11];
+        // lane-wise accumulators: force, moment, Σ r f_z·(s, c), then Σφ_i f_z·(1, c, s) per mode
+        let mut acc = [zero; 8 + 3 * MAX_MODES];
         for ch in &self.chunks {
             let (c, s, r) = (ch.c, ch.s, ch.r);
-            let qj = q0 + q1 * c + q2 * s;
-            let qdj = qd0 + qd1 * c + qd2 * s;
-            let theta = pitch.theta0 + pitch.a1c * ch.cp + pitch.b1c * ch.sp - theta_root * qj + ch.twist;
+            let qj = qm[0][0] + qm[0][1] * c + qm[0][2] * s;
+            let qdj = qdm[0][0] + qdm[0][1] * c + qdm[0][2] * s;
+            let mut pz = ch.phi[0] * qj;
+            let mut beta = ch.dphi[0] * qj;
+            let mut wdot = ch.phi[0] * qdj;
+            let mut pitch_flap = theta_root[0] * qj;
+            for i in 1..NM {
+                let qj = qm[i][0] + qm[i][1] * c + qm[i][2] * s;
+                let qdj = qdm[i][0] + qdm[i][1] * c + qdm[i][2] * s;
+                pz += ch.phi[i] * qj;
+                beta += ch.dphi[i] * qj;
+                wdot += ch.phi[i] * qdj;
+                pitch_flap += theta_root[i] * qj;
+            }
+            let theta = pitch.theta0 + pitch.a1c * ch.cp + pitch.b1c * ch.sp - pitch_flap + ch.twist;
             let lam_j = lam[1] * s + lam[2] * c;
-            let pz = ch.phi * qj;
-            let beta = ch.dphi * qj;
-            let wdot = ch.phi * qdj;
             let vi = omr * (lam[0] + ch.r_over_r * lam_j);
             // position ρ = (r c, r s, w); (ω + Ωk) × ρ
             let (px, py) = (r * c, r * s);
@@ -472,7 +553,6 @@ impl Rotor {
             let ex = -(ft * s) - fnsb * c;
             let ey = ft * c - fnsb * s;
             let ez = fn_ * cb;
-            let qa = ch.phi * ez;
             let rez = r * ez;
             for (a, x) in acc.iter_mut().zip([
                 ex,
@@ -481,29 +561,37 @@ impl Rotor {
                 py * ez - pz * ey,
                 pz * ex - px * ez,
                 px * ey - py * ex,
-                qa,
-                qa * c,
-                qa * s,
                 rez * s,
                 rez * c,
             ]) {
                 *a += x;
             }
+            for i in 0..NM {
+                let qa = ch.phi[i] * ez;
+                acc[8 + 3 * i] += qa;
+                acc[9 + 3 * i] += qa * c;
+                acc[10 + 3 * i] += qa * s;
+            }
         }
         let sum = |i: usize| acc[i].reduce_add();
+        let mut qsum = [0.0; 3 * MAX_MODES];
+        for (i, x) in qsum.iter_mut().enumerate().take(3 * NM) {
+            *x = sum(8 + i);
+        }
         BladeSums {
             f_tot: Vector3::new(sum(0), sum(1), sum(2)),
             m_tot: Vector3::new(sum(3), sum(4), sum(5)),
-            qm: [sum(6), sum(7), sum(8)],
-            cs: sum(9),
-            cc: sum(10),
+            qm: qsum,
+            cs: sum(6),
+            cc: sum(7),
         }
     }
 
     /// The inertial loads and the flap accelerations for the hub's known motion, the inflow
-    /// rates (docs/model.md §3-5; the equations in the module doc, station sums in closed form).
+    /// rates (docs/model.md §3-5; the equations in the module doc, station sums in closed form,
+    /// each mode with its own `M*_i, S0_i, S1_i, ω_i`).
     fn finish_loads(&self, kin: &RotorKinematics, q: &[f64], qd: &[f64], lam: &[f64], sums: BladeSums) -> RotorLoads {
-        let BladeSums { f_tot, m_tot, qm: [qm0, qm1c, qm1s], cs, cc } = sums;
+        let BladeSums { f_tot, m_tot, qm, cs, cc } = sums;
         let om = self.omega;
         let omr = om * self.radius;
         let v = kin.v_hub;
@@ -512,41 +600,50 @@ impl Rotor {
         let nw = self.nw as f64;
         let nb = self.blades as f64;
         let scale = nb / nw;
-        let (ms, s0, s1, irr) = (self.mode.m_star, self.mode.s0, self.mode.s1, self.i_rr);
-        // station harmonics of the rotating-frame rate q̇_j = q̇0 + d1 cos ψ + d2 sin ψ
-        let (d1, d2) = (qd[1] + om * q[2], qd[2] - om * q[1]);
+        let irr = self.i_rr;
+        let n = self.modes.len();
         let wxy2 = w.x * w.x + w.y * w.y;
-        // generalized forces: aerodynamic (station sums) plus the known inertial forcing
-        // −S0 Ã_z − S1 ω_z ω_r − 2Ω S1 ω_r + M*(ω_x² + ω_y²) q, projected on 1, cos ψ, sin ψ
-        let qmod = [
-            qm0 / nw - s0 * at.z + ms * wxy2 * q[0],
-            2.0 * qm1c / nw - s1 * (w.z + 2.0 * om) * w.x + ms * wxy2 * q[1],
-            2.0 * qm1s / nw - s1 * (w.z + 2.0 * om) * w.y + ms * wxy2 * q[2],
-        ];
-        let (wf, z) = (self.mode.omega, self.damping_ratio);
-        let c2 = 2.0 * z * wf;
-        let k1 = wf * wf - om * om;
-        let q_acc = [
-            qmod[0] / ms - c2 * qd[0] - wf * wf * q[0],
-            qmod[1] / ms - 2.0 * om * qd[2] - k1 * q[1] - c2 * (qd[1] + om * q[2]),
-            qmod[2] / ms + 2.0 * om * qd[1] - k1 * q[2] - c2 * (qd[2] - om * q[1]),
-        ];
-        // known inertial hub loads (module doc): P = Nb S0 q0 k, P' = Nb S0 q̇0 k
+        let z = self.damping_ratio;
+        let mut q_acc = [0.0; 3 * MAX_MODES];
+        // station harmonics of each mode's rotating-frame rate q̇_j = q̇0 + d1 cos ψ + d2 sin ψ,
+        // and ⟨q q̇⟩ (without M*)
+        let (mut d1, mut d2, mut qqd) = ([0.0; MAX_MODES], [0.0; MAX_MODES], [0.0; MAX_MODES]);
+        for i in 0..n {
+            let (ms, s0, s1) = (self.modes[i].m_star, self.modes[i].s0, self.modes[i].s1);
+            let (qi, qdi) = (&q[3 * i..3 * i + 3], &qd[3 * i..3 * i + 3]);
+            let (qm0, qm1c, qm1s) = (qm[3 * i], qm[3 * i + 1], qm[3 * i + 2]);
+            (d1[i], d2[i]) = (qdi[1] + om * qi[2], qdi[2] - om * qi[1]);
+            qqd[i] = qi[0] * qdi[0] + 0.5 * (qi[1] * d1[i] + qi[2] * d2[i]);
+            // generalized forces: aerodynamic (station sums) plus the known inertial forcing
+            // −S0 Ã_z − S1 ω_z ω_r − 2Ω S1 ω_r + M*(ω_x² + ω_y²) q, projected on 1, cos ψ, sin ψ
+            let qmod = [
+                qm0 / nw - s0 * at.z + ms * wxy2 * qi[0],
+                2.0 * qm1c / nw - s1 * (w.z + 2.0 * om) * w.x + ms * wxy2 * qi[1],
+                2.0 * qm1s / nw - s1 * (w.z + 2.0 * om) * w.y + ms * wxy2 * qi[2],
+            ];
+            let wf = self.modes[i].omega;
+            let c2 = 2.0 * z * wf;
+            let k1 = wf * wf - om * om;
+            q_acc[3 * i] = qmod[0] / ms - c2 * qdi[0] - wf * wf * qi[0];
+            q_acc[3 * i + 1] = qmod[1] / ms - 2.0 * om * qdi[2] - k1 * qi[1] - c2 * (qdi[1] + om * qi[2]);
+            q_acc[3 * i + 2] = qmod[2] / ms + 2.0 * om * qdi[1] - k1 * qi[2] - c2 * (qdi[2] - om * qi[1]);
+        }
+        let md = |i: usize| &self.modes[i];
+        // known inertial hub loads (module doc): P = Nb Σ S0_i q0_i k, P' = Nb Σ S0_i q̇0_i k
         let k = Vector3::z();
-        let p = k * (nb * s0 * q[0]);
-        let pd = k * (nb * s0 * qd[0]);
+        let p = k * self.msum(|i| nb * md(i).s0 * q[3 * i]);
+        let pd = k * self.msum(|i| nb * md(i).s0 * qd[3 * i]);
         let jm = self.inertia(q);
         let mt = if self.mass_in_airframe { 0.0 } else { nb * self.blade_mass };
         let inertial_force = -at * mt - w.cross(&w.cross(&p)) - w.cross(&pd) * 2.0;
-        // Nb⟨∫m ρ × (ω × ρ')⟩ = ω Nb M*⟨q q̇⟩ − Ω Nb (I_rr⟨e_t ω_r⟩ + S1 ω_z⟨e_t q⟩) − k Nb (S1⟨q̇ ω_r⟩ + M* ω_z⟨q q̇⟩)
-        let qqd = q[0] * qd[0] + 0.5 * (q[1] * d1 + q[2] * d2);
+        // Nb⟨∫m ρ × (ω × ρ')⟩ = ω Nb Σ M*⟨q q̇⟩ − Ω Nb (I_rr⟨e_t ω_r⟩ + Σ S1 ω_z⟨e_t q⟩) − k Nb Σ (S1⟨q̇ ω_r⟩ + M* ω_z⟨q q̇⟩)
         let et_wr = Vector3::new(-w.y, w.x, 0.0) * 0.5;
-        let et_q = Vector3::new(-q[2], q[1], 0.0) * 0.5;
-        let coriolis = w * (nb * ms * qqd)
-            - (et_wr * irr + et_q * (s1 * w.z)) * (nb * om)
-            - k * (nb * (s1 * 0.5 * (d1 * w.x + d2 * w.y) + ms * w.z * qqd));
-        // Nb S1⟨e_t (q̈ + Ω² q)⟩ with the known q̈ harmonics: Nb S1 Ω (q̇1c, q̇1s, 0)
-        let flap = Vector3::new(qd[1], qd[2], 0.0) * (nb * s1 * om);
+        let et_q_s1 = self.vsum(|i| Vector3::new(-q[3 * i + 2], q[3 * i + 1], 0.0) * 0.5 * (md(i).s1 * w.z));
+        let coriolis = w * self.msum(|i| nb * md(i).m_star * qqd[i])
+            - (et_wr * irr + et_q_s1) * (nb * om)
+            - k * (nb * self.msum(|i| md(i).s1 * 0.5 * (d1[i] * w.x + d2[i] * w.y) + md(i).m_star * w.z * qqd[i]));
+        // Nb Σ S1⟨e_t (q̈ + Ω² q)⟩ with the known q̈ harmonics: Nb Σ S1 Ω (q̇1c, q̇1s, 0)
+        let flap = self.vsum(|i| Vector3::new(qd[3 * i + 1], qd[3 * i + 2], 0.0) * (nb * md(i).s1 * om));
         let inertial_moment = -p.cross(&at) - w.cross(&(jm * w)) - coriolis * 2.0 + flap;
         let aero_force = f_tot * scale;
         let aero_moment = m_tot * scale;
@@ -574,86 +671,95 @@ impl Rotor {
             inertial_moment,
             thrust,
             torque,
-            q_modal: [0.0; 3],
+            q_modal: [0.0; 3 * MAX_MODES],
             q_acc,
             q_acc_known: q_acc,
             lambda_rate,
             forcing,
             skew,
         };
-        self.complete(&mut l, q, qd, &Vector3::zeros(), &Vector3::zeros(), &q_acc);
+        self.complete(&mut l, q, qd, &Vector3::zeros(), &Vector3::zeros(), &q_acc[..3 * n]);
         l
     }
 
     /// The rotor's inertia tensor about the hub, rotor frame (module doc):
-    /// `J = Nb[(I_rr/2 + M*⟨q²⟩) (x xᵀ + y yᵀ) + I_rr k kᵀ − (S1/2)(q1c (x kᵀ + k xᵀ) + q1s (y kᵀ + k yᵀ))]`.
+    /// `J = Nb[(I_rr/2 + Σ M*_i⟨q_i²⟩) (x xᵀ + y yᵀ) + I_rr k kᵀ − Σ (S1_i/2)(q1c_i (x kᵀ + k xᵀ) + q1s_i (y kᵀ + k yᵀ))]`
+    /// (the modes orthogonal in the blade's mass: `⟨w²⟩ = Σ M*_i⟨q_i²⟩`).
     pub fn inertia(&self, q: &[f64]) -> Matrix3<f64> {
         let nb = self.blades as f64;
-        let (ms, s1, irr) = (self.mode.m_star, self.mode.s1, self.i_rr);
-        let q2 = q[0] * q[0] + 0.5 * (q[1] * q[1] + q[2] * q[2]);
-        let d = 0.5 * irr + ms * q2;
-        let (xz, yz) = (-0.5 * s1 * q[1], -0.5 * s1 * q[2]);
+        let irr = self.i_rr;
+        let w2 = self.msum(|i| {
+            let qi = &q[3 * i..3 * i + 3];
+            self.modes[i].m_star * (qi[0] * qi[0] + 0.5 * (qi[1] * qi[1] + qi[2] * qi[2]))
+        });
+        let d = 0.5 * irr + w2;
+        let xz = self.msum(|i| -0.5 * self.modes[i].s1 * q[3 * i + 1]);
+        let yz = self.msum(|i| -0.5 * self.modes[i].s1 * q[3 * i + 2]);
         Matrix3::new(d, 0.0, xz, 0.0, d, yz, xz, yz, irr) * nb
     }
 
-    /// The rotor's symmetric generalized mass in its unknown accelerations `y = (â, ω̇_R, q̈)`
-    /// (the hub's acceleration beyond the known part, the body's angular acceleration, both
-    /// rotor frame, and the flap accelerations), so that the rotor's d'Alembert loads are
-    /// `−(F, M) = M_yy y + …` and its flap rows, weighted Nb, Nb/2, Nb/2, are
-    /// `Nb(M* q̈0 + S0 â_z)`, `(Nb/2)(M* q̈1c − S1 ω̇_y)`, `(Nb/2)(M* q̈1s + S1 ω̇_x)`
-    /// (module doc, docs/model.md §3).
-    pub fn mass_matrix(&self, q: &[f64]) -> SMatrix<f64, 9, 9> {
+    /// The hub block of the rotor's symmetric generalized mass in its unknown accelerations
+    /// `y = (â, ω̇_R, q̈)` (the hub's acceleration beyond the known part, the body's angular
+    /// acceleration, both rotor frame, and the flap accelerations), so that the rotor's
+    /// d'Alembert loads are `−(F, M) = M_yy y + …`: `[m_t 𝟙, −[P]×; [P]×, J]` (module doc,
+    /// docs/model.md §3). With [`Rotor::flap_coupling`] and [`Rotor::flap_mass`] it is the
+    /// `(6 + 3N)²` generalized mass: the flap rows of mode i, weighted Nb, Nb/2, Nb/2, are
+    /// `Nb(M*_i q̈0_i + S0_i â_z)`, `(Nb/2)(M*_i q̈1c_i − S1_i ω̇_y)`, `(Nb/2)(M*_i q̈1s_i + S1_i ω̇_x)`.
+    pub fn hub_mass(&self, q: &[f64]) -> SMatrix<f64, 6, 6> {
         let nb = self.blades as f64;
-        let (ms, s0, s1) = (self.mode.m_star, self.mode.s0, self.mode.s1);
         let mt = if self.mass_in_airframe { 0.0 } else { nb * self.blade_mass };
-        let pz = nb * s0 * q[0];
+        let pz = self.msum(|i| nb * self.modes[i].s0 * q[3 * i]);
         // [P]× with P = pz k
         let px = Matrix3::new(0.0, -pz, 0.0, pz, 0.0, 0.0, 0.0, 0.0, 0.0);
-        let mut m = SMatrix::<f64, 9, 9>::zeros();
+        let mut m = SMatrix::<f64, 6, 6>::zeros();
         m.fixed_view_mut::<3, 3>(0, 0).copy_from(&(Matrix3::identity() * mt));
         m.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-px));
         m.fixed_view_mut::<3, 3>(3, 0).copy_from(&px);
         m.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.inertia(q));
-        let (c0, c1) = (nb * s0, 0.5 * nb * s1);
-        // force z ↔ q̈0; moment y ↔ q̈1c (−); moment x ↔ q̈1s (+)
-        m[(2, 6)] = c0;
-        m[(6, 2)] = c0;
-        m[(4, 7)] = -c1;
-        m[(7, 4)] = -c1;
-        m[(3, 8)] = c1;
-        m[(8, 3)] = c1;
-        m[(6, 6)] = nb * ms;
-        m[(7, 7)] = 0.5 * nb * ms;
-        m[(8, 8)] = 0.5 * nb * ms;
         m
     }
 
-    /// The right-hand side that goes with [`Rotor::mass_matrix`]: the hub loads that do not
-    /// depend on the unknown accelerations (aerodynamic and the known inertial ones) and the
-    /// weighted flap rows `Nb M* q̈_known0`, `(Nb/2) M* q̈_known1c`, `(Nb/2) M* q̈_known1s`.
-    pub fn known_loads(&self, l: &RotorLoads) -> SVector<f64, 9> {
+    /// The generalized mass between the hub's `(â, ω̇_R)` (rows) and mode i's `q̈` (columns):
+    /// force z ↔ q̈0: `Nb S0_i`; moment y ↔ q̈1c: `−Nb S1_i/2`; moment x ↔ q̈1s: `+Nb S1_i/2`.
+    pub fn flap_coupling(&self, i: usize) -> SMatrix<f64, 6, 3> {
         let nb = self.blades as f64;
-        let ms = self.mode.m_star;
+        let (c0, c1) = (nb * self.modes[i].s0, 0.5 * nb * self.modes[i].s1);
+        let mut m = SMatrix::<f64, 6, 3>::zeros();
+        m[(2, 0)] = c0;
+        m[(4, 1)] = -c1;
+        m[(3, 2)] = c1;
+        m
+    }
+
+    /// The diagonal generalized mass of mode i's weighted flap rows: `Nb M*, (Nb/2) M*, (Nb/2) M*`
+    /// (the modes orthogonal in the blade's mass).
+    pub fn flap_mass(&self, i: usize) -> [f64; 3] {
+        let nb = self.blades as f64;
+        let ms = self.modes[i].m_star;
+        [nb * ms, 0.5 * nb * ms, 0.5 * nb * ms]
+    }
+
+    /// The right-hand side that goes with [`Rotor::hub_mass`]: the hub loads that do not depend
+    /// on the unknown accelerations (aerodynamic and the known inertial ones), and the weighted
+    /// flap rows `Nb M*_i q̈_known0_i`, `(Nb/2) M*_i q̈_known1c_i`, `(Nb/2) M*_i q̈_known1s_i` (mode major).
+    pub fn known_loads(&self, l: &RotorLoads) -> (SVector<f64, 6>, [f64; 3 * MAX_MODES]) {
         let f = l.aero_force + l.inertial_force;
         let m = l.aero_moment + l.inertial_moment;
         let a = l.q_acc_known;
-        SVector::<f64, 9>::from_column_slice(&[
-            f.x,
-            f.y,
-            f.z,
-            m.x,
-            m.y,
-            m.z,
-            nb * ms * a[0],
-            0.5 * nb * ms * a[1],
-            0.5 * nb * ms * a[2],
-        ])
+        let mut rows = [0.0; 3 * MAX_MODES];
+        for i in 0..self.modes.len() {
+            let w = self.flap_mass(i);
+            for j in 0..3 {
+                rows[3 * i + j] = w[j] * a[3 * i + j];
+            }
+        }
+        (SVector::<f64, 6>::from_column_slice(&[f.x, f.y, f.z, m.x, m.y, m.z]), rows)
     }
 
     /// Complete the loads with the unknown accelerations of the coupled solution (rotor frame):
-    /// `a_hub = â = A(V̇ + ω̇ × r_h)`, `wdot = ω̇_R`, `qdd = q̈`. Sets the total hub loads
-    /// `F = F_aero + F_known − Nb m_b â − ω̇ × P − Nb S0 q̈0 k`,
-    /// `M = M_aero + M_known − P × â − J ω̇ + (Nb/2) S1 (−q̈1s, q̈1c, 0)`,
+    /// `a_hub = â = A(V̇ + ω̇ × r_h)`, `wdot = ω̇_R`, `qdd = q̈` (mode major). Sets the total hub loads
+    /// `F = F_aero + F_known − Nb m_b â − ω̇ × P − Nb Σ S0_i q̈0_i k`,
+    /// `M = M_aero + M_known − P × â − J ω̇ + (Nb/2) Σ S1_i (−q̈1s_i, q̈1c_i, 0)`,
     /// the flap accelerations and their Newmark load `Q = M q̈ + C q̇ + K q` (module doc).
     pub fn complete(
         &self,
@@ -662,20 +768,38 @@ impl Rotor {
         qd: &[f64],
         a_hub: &Vector3<f64>,
         wdot: &Vector3<f64>,
-        qdd: &[f64; 3],
+        qdd: &[f64],
     ) {
         let nb = self.blades as f64;
-        let (s0, s1) = (self.mode.s0, self.mode.s1);
+        let n = self.modes.len();
+        let md = |i: usize| &self.modes[i];
         let mt = if self.mass_in_airframe { 0.0 } else { nb * self.blade_mass };
-        let p = Vector3::z() * (nb * s0 * q[0]);
-        l.force = l.aero_force + l.inertial_force - a_hub * mt - wdot.cross(&p) - Vector3::z() * (nb * s0 * qdd[0]);
-        l.moment = l.aero_moment + l.inertial_moment - p.cross(a_hub) - self.inertia(q) * wdot
-            + Vector3::new(-qdd[2], qdd[1], 0.0) * (0.5 * nb * s1);
-        l.q_acc = *qdd;
-        let (m, c, k) = self.mbc_matrices();
-        for i in 0..3 {
-            l.q_modal[i] = (0..3).map(|j| m[i * 3 + j] * qdd[j] + c[i * 3 + j] * qd[j] + k[i * 3 + j] * q[j]).sum();
+        let p = Vector3::z() * self.msum(|i| nb * md(i).s0 * q[3 * i]);
+        let mut force = l.aero_force + l.inertial_force - a_hub * mt - wdot.cross(&p)
+            - Vector3::z() * (nb * md(0).s0 * qdd[0]);
+        let mut moment = l.aero_moment + l.inertial_moment - p.cross(a_hub) - self.inertia(q) * wdot
+            + Vector3::new(-qdd[2], qdd[1], 0.0) * (0.5 * nb * md(0).s1);
+        for i in 1..n {
+            force -= Vector3::z() * (nb * md(i).s0 * qdd[3 * i]);
+            moment += Vector3::new(-qdd[3 * i + 2], qdd[3 * i + 1], 0.0) * (0.5 * nb * md(i).s1);
         }
+        l.force = force;
+        l.moment = moment;
+        l.q_acc[..3 * n].copy_from_slice(&qdd[..3 * n]);
+        for b in 0..n {
+            let (m, c, k) = self.mbc_matrices(b);
+            let (qb, qdb, qddb) = (&q[3 * b..3 * b + 3], &qd[3 * b..3 * b + 3], &qdd[3 * b..3 * b + 3]);
+            for i in 0..3 {
+                l.q_modal[3 * b + i] =
+                    (0..3).map(|j| m[i * 3 + j] * qddb[j] + c[i * 3 + j] * qdb[j] + k[i * 3 + j] * qb[j]).sum();
+            }
+        }
+    }
+
+    /// The tip-path-plane angles `Σ_i φ_i'(R) (q0, q1c, q1s)_i` of the flap coordinates `q`
+    /// (mode major), rad (docs/model.md §3).
+    pub fn tip_flap(&self, q: &[f64]) -> [f64; 3] {
+        core::array::from_fn(|j| self.msum(|i| self.dphi_tips[i] * q[3 * i + j]))
     }
 
     /// Map a body-axes vector into the rotor frame.
@@ -801,7 +925,7 @@ mod tests {
         for ch in &rotor.chunks {
             for l in 0..LANES {
                 let g = |x: V| x.to_array()[l];
-                let (r, c, s, phi, dphi) = (g(ch.r), g(ch.c), g(ch.s), g(ch.phi), g(ch.dphi));
+                let (r, c, s, phi, dphi) = (g(ch.r), g(ch.c), g(ch.s), g(ch.phi[0]), g(ch.dphi[0]));
                 if g(ch.weight) == 0.0 {
                     continue;
                 }
@@ -865,11 +989,11 @@ mod tests {
                 let (qd, lam) = ([0.3, -0.2, 0.1], [0.05, 0.01, -0.02]);
                 let reference = reference_sums(rotor, &kin, &pitch, &q, &qd, &lam);
                 let sums = match &rotor.airfoil {
-                    Airfoil::Tables { grid, cd_increment } => rotor.blade_sums(&kin, &pitch, &q, &qd, &lam, |a, m| {
+                    Airfoil::Tables { grid, cd_increment } => rotor.blade_sums::<1, _>(&kin, &pitch, &q, &qd, &lam, |a, m| {
                         Airfoil::tables_lanes(grid, *cd_increment, a, m)
                     }),
                     Airfoil::Linear { a, cl_max, d0, d1, d2 } => {
-                        rotor.blade_sums(&kin, &pitch, &q, &qd, &lam, |x, _| {
+                        rotor.blade_sums::<1, _>(&kin, &pitch, &q, &qd, &lam, |x, _| {
                             Airfoil::linear_lanes(*a, *cl_max, *d0, *d1, *d2, x)
                         })
                     }

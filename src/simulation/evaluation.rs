@@ -1,7 +1,7 @@
 //! What the stepping keeps of, and checks in, the model's evaluations (docs/model.md §11).
 
 use crate::integrate::StepError;
-use crate::physics::helicopter::{ix, Eval, StateVec, N_BLADE};
+use crate::physics::helicopter::{Eval, Helicopter, StateVec, N_BLADE_MAX};
 use crate::vocabulary::{Inputs, ModelError};
 
 /// An evaluation of the model kept for reuse (the outputs, the next step's first stage): valid
@@ -24,12 +24,9 @@ impl CachedEval {
     }
 }
 
-/// The flap accelerations (main, tail) of an evaluation.
-pub(super) fn blade_acceleration(e: &Eval) -> [f64; N_BLADE] {
-    let mut a = [0.0; N_BLADE];
-    a[..3].copy_from_slice(&e.dx[ix::FLAP_D..ix::FLAP_D + 3]);
-    a[3..].copy_from_slice(&e.dx[ix::FLAP_TD..ix::FLAP_TD + 3]);
-    a
+/// The flap accelerations of an evaluation in Newmark's order (main mode 1, tail, main modes 2..).
+pub(super) fn blade_acceleration(heli: &Helicopter, e: &Eval) -> [f64; N_BLADE_MAX] {
+    heli.blade_accelerations(e)
 }
 
 /// `Ok` if the derivative `dx` at `t` is finite.

@@ -4,22 +4,24 @@
 //! [`crate::physics::helicopter::Helicopter`] (the physics, docs/model.md §2-9), its state vector, the trim
 //! (docs/model.md §10) and the integrators (docs/model.md §11). It knows nothing of FMI.
 
+mod blade_newmark;
 mod evaluation;
 mod load_jacobians;
 mod snapshot;
 mod staggered;
 
+pub use blade_newmark::BladeNewmark;
 pub use snapshot::Snapshot;
 
-use crate::integrate::{BogackiShampine, DormandPrince, EmbeddedRk, Newmark, RkStats, Tableau};
+use crate::integrate::{BogackiShampine, DormandPrince, EmbeddedRk, RkStats, Tableau};
 use crate::physics::controls::Sticks;
-use crate::physics::helicopter::{ix, Helicopter, StateVec, N_BLADE, N_SLOW, N_STATES};
+use crate::physics::helicopter::{ix, Helicopter, StateVec, N_BLADE_MAX, N_SLOW, N_STATES};
 use crate::trim::{self, TrimCondition, TrimMethod};
 use crate::vocabulary::{Inputs, IntegratorKind, ModelError, Outputs, Parameters};
 use evaluation::{blade_acceleration, finite, step_error, CachedEval};
 use load_jacobians::LoadJacobians;
 use nalgebra::Vector3;
-use staggered::{Staggered, StepHistory, MAX_SUBSTEPS};
+use staggered::{BladeNode, Staggered, StepHistory, MAX_SUBSTEPS};
 
 /// A helicopter in flight: model, state, inputs and integrators.
 #[derive(Debug, Clone)]
@@ -31,17 +33,18 @@ pub struct Simulation {
     /// The time last asked for by [`Simulation::advance`] (reported by [`Simulation::time`]).
     t_requested: f64,
     x: StateVec,
-    blade_acc: [f64; N_BLADE],
+    /// The blade accelerations in Newmark's order (the first `layout.n_blade()` used).
+    blade_acc: [f64; N_BLADE_MAX],
     inputs: Inputs,
     trim_sticks: Sticks,
     /// The adaptive Runge-Kutta pair: over all states (integrator 1) or the slow states.
     rk: EmbeddedRk,
-    newmark: Newmark<N_BLADE>,
+    newmark: BladeNewmark,
     start_time: f64,
     x0: StateVec,
     outputs: Outputs,
     /// Predictor trajectory of the blade states: (z, ż) at the sub-step nodes.
-    nodes: Vec<[f64; 2 * N_BLADE]>,
+    nodes: Vec<BladeNode>,
     trim_info: Option<trim::Trim>,
     /// The last evaluation at the end of an integration step (see [`CachedEval`]).
     last_eval: Option<CachedEval>,
@@ -77,7 +80,7 @@ impl Simulation {
         } else {
             (trim::untrimmed_state(&heli, &cond), Sticks::centred(), None)
         };
-        let n = if params.integrator.staggered() { N_SLOW } else { N_STATES };
+        let n = if params.integrator.staggered() { N_SLOW } else { heli.layout.n_states() };
         let h_max = (params.newmark_max_step * MAX_SUBSTEPS as f64).min(0.1);
         let pair: &'static dyn Tableau = match params.integrator {
             IntegratorKind::DormandPrince | IntegratorKind::NewmarkDormandPrince => &DormandPrince,
@@ -85,10 +88,11 @@ impl Simulation {
         };
         let mut rk = EmbeddedRk::new(pair, n, params.rel_tol, params.abs_tol);
         rk.h_max = h_max;
-        let mut newmark = Newmark::new();
+        let mut newmark = BladeNewmark::new(heli.layout.modes);
         // the loads are linearised within the step (LinearLoads): the implicit matrix holds
         // their stiffness and damping, and one solve per sub-step is exact for them
-        newmark.max_iter = 1;
+        newmark.set_max_iter(1);
+        let nb = heli.layout.n_blade();
         let (m, c, k) = heli.blade_matrices();
         newmark.set_matrices(&m, &c, &k);
         let mut sim = Simulation {
@@ -97,7 +101,7 @@ impl Simulation {
             t: quantize_time(start_time),
             t_requested: start_time,
             x: x0,
-            blade_acc: [0.0; N_BLADE],
+            blade_acc: [0.0; N_BLADE_MAX],
             inputs: Inputs::default(),
             trim_sticks,
             rk,
@@ -108,7 +112,7 @@ impl Simulation {
             nodes: Vec::with_capacity(MAX_SUBSTEPS + 1),
             trim_info,
             last_eval: None,
-            load_jac: LoadJacobians::zero(),
+            load_jac: LoadJacobians::zero(nb),
             history: StepHistory::default(),
         };
         if sim.params.integrator.staggered() {
@@ -124,7 +128,8 @@ impl Simulation {
     fn set_load_jacobians(&mut self) {
         let shear = self.heli.shear_on(self.t);
         let jac = LoadJacobians::at(&self.heli, &self.x, &self.sticks(), &self.wind_ext(), shear);
-        self.newmark.set_load_jacobians(&jac.kx, &jac.cx);
+        let nb = jac.nb;
+        self.newmark.set_load_jacobians(&jac.kx[..nb * nb], &jac.cx[..nb * nb]);
         self.load_jac = jac;
     }
 
@@ -136,7 +141,7 @@ impl Simulation {
 
     fn init_blade_acceleration_shear(&mut self, shear: bool) {
         let e = self.heli.eval_shear(self.t, &self.x, &self.sticks(), &self.wind_ext(), shear);
-        self.blade_acc = blade_acceleration(&e);
+        self.blade_acc = blade_acceleration(&self.heli, &e);
         // the same evaluation serves the outputs and the next step's first stage
         self.last_eval = Some(CachedEval { t: self.t, x: self.x, inputs: self.inputs, shear, e });
     }
@@ -154,7 +159,7 @@ impl Simulation {
     }
     /// The Newmark integrator of the blade modes, with its matrices and (for the staggered
     /// schemes) the load Jacobians of the start state in its implicit matrix (for benchmarks).
-    pub fn blade_integrator(&self) -> &Newmark<N_BLADE> {
+    pub fn blade_integrator(&self) -> &BladeNewmark {
         &self.newmark
     }
     /// The current time: exactly the last `t_end` given to [`Simulation::advance`] (the
@@ -162,6 +167,7 @@ impl Simulation {
     pub fn time(&self) -> f64 {
         self.t_requested
     }
+    /// The state, its first `helicopter().layout.n_states()` values (the rest zero).
     pub fn state(&self) -> &StateVec {
         &self.x
     }
@@ -297,14 +303,16 @@ impl Simulation {
         // the last evaluation (Dormand-Prince's FSAL stage at the end of the last step) serves
         // the outputs in refresh
         let mut last: Option<CachedEval> = None;
+        let n = heli.layout.n_states();
         let mut f = |t: f64, y: &[f64], dy: &mut [f64]| -> Result<(), ModelError> {
-            let x: &StateVec = y.try_into().expect("full state");
-            let e = heli.eval_shear(t, x, &sticks, &wind, shear);
-            dy.copy_from_slice(&e.dx);
-            last = Some(CachedEval { t, x: *x, inputs, shear, e });
+            let mut x = [0.0; N_STATES];
+            x[..n].copy_from_slice(y);
+            let e = heli.eval_shear(t, &x, &sticks, &wind, shear);
+            dy.copy_from_slice(&e.dx[..n]);
+            last = Some(CachedEval { t, x, inputs, shear, e });
             finite(&e.dx, t)
         };
-        let r = self.rk.integrate(&mut f, &mut self.t, &mut self.x, t_end).map_err(step_error);
+        let r = self.rk.integrate(&mut f, &mut self.t, &mut self.x[..n], t_end).map_err(step_error);
         self.last_eval = last;
         r
     }
@@ -318,7 +326,7 @@ impl Simulation {
             _ => self.heli.eval_shear(self.t, &self.x, &sticks, &self.wind_ext(), shear),
         };
         let x = &self.x;
-        let tip = self.heli.main.dphi_tip;
+        let [beta0, beta1c, beta1s] = self.heli.tip_path(x);
         let om = self.heli.main.omega;
         self.outputs = Outputs {
             u: x[0],
@@ -335,9 +343,9 @@ impl Simulation {
             altitude: -x[11],
             vertical_speed: -e.dx[11],
             airspeed: e.airspeed,
-            beta0: tip * x[ix::FLAP],
-            beta1c: tip * x[ix::FLAP + 1],
-            beta1s: tip * x[ix::FLAP + 2],
+            beta0,
+            beta1c,
+            beta1s,
             lambda0: x[ix::LAM],
             lambda1c: x[ix::LAM + 2],
             lambda1s: x[ix::LAM + 1],
@@ -364,16 +372,16 @@ impl Simulation {
         Snapshot {
             time: self.t,
             requested_time: self.t_requested,
-            state: self.x.to_vec(),
-            blade_acceleration: self.blade_acc.to_vec(),
+            state: self.x[..self.heli.layout.n_states()].to_vec(),
+            blade_acceleration: self.blade_acc[..self.heli.layout.n_blade()].to_vec(),
             inputs: self.inputs,
             trim_sticks: self.trim_sticks,
             proposed_step: self.rk.proposed_step(),
             start_time: self.start_time,
-            initial_state: self.x0.to_vec(),
+            initial_state: self.x0[..self.heli.layout.n_states()].to_vec(),
             parameters: self.params.clone(),
             previous_first_stage: self.history.k1.map(|(t, k)| (t, k.to_vec())),
-            previous_defect: self.history.defect.map(|(h, d)| (h, d.to_vec())),
+            previous_defect: self.history.defect.map(|(h, d)| (h, d[..self.heli.layout.n_blade()].to_vec())),
         }
     }
 
@@ -382,27 +390,23 @@ impl Simulation {
         if s.parameters != self.params {
             return Err(ModelError::State("the state was saved with other parameters".into()));
         }
-        let x: StateVec = s.state.as_slice().try_into().map_err(|_| ModelError::State("state vector length".into()))?;
-        let a: [f64; N_BLADE] = s
-            .blade_acceleration
-            .as_slice()
-            .try_into()
-            .map_err(|_| ModelError::State("blade acceleration length".into()))?;
-        let x0: StateVec =
-            s.initial_state.as_slice().try_into().map_err(|_| ModelError::State("initial state length".into()))?;
+        let lay = self.heli.layout;
+        let x: StateVec = padded(&s.state, lay.n_states(), "state vector")?;
+        let a: [f64; N_BLADE_MAX] = padded(&s.blade_acceleration, lay.n_blade(), "blade acceleration")?;
+        let x0: StateVec = padded(&s.initial_state, lay.n_states(), "initial state")?;
         if !x.iter().chain(&a).all(|v| v.is_finite()) {
             return Err(ModelError::State("state holds non-finite values".into()));
         }
         s.inputs.check()?;
         fn history<const N: usize>(
             v: &Option<(f64, Vec<f64>)>,
+            len: usize,
             what: &str,
         ) -> Result<Option<(f64, [f64; N])>, ModelError> {
             match v {
                 None => Ok(None),
                 Some((t, k)) => {
-                    let k: [f64; N] =
-                        k.as_slice().try_into().map_err(|_| ModelError::State(format!("{what} length")))?;
+                    let k: [f64; N] = padded(k, len, what)?;
                     if !t.is_finite() || !k.iter().all(|v| v.is_finite()) {
                         return Err(ModelError::State("state holds non-finite values".into()));
                     }
@@ -411,8 +415,8 @@ impl Simulation {
             }
         }
         let history = StepHistory {
-            k1: history::<N_SLOW>(&s.previous_first_stage, "previous first stage")?,
-            defect: history::<N_BLADE>(&s.previous_defect, "previous defect")?,
+            k1: history::<N_SLOW>(&s.previous_first_stage, N_SLOW, "previous first stage")?,
+            defect: history::<N_BLADE_MAX>(&s.previous_defect, lay.n_blade(), "previous defect")?,
         };
         self.t = s.time;
         self.t_requested = s.requested_time;
@@ -442,8 +446,7 @@ impl Simulation {
         sim.params = s.parameters.clone();
         if sim.params.integrator.staggered() {
             // the aerodynamic Jacobians of Newmark's implicit matrix at the trimmed start
-            let x0: StateVec =
-                s.initial_state.as_slice().try_into().map_err(|_| ModelError::State("initial state length".into()))?;
+            let x0: StateVec = padded(&s.initial_state, sim.heli.layout.n_states(), "initial state")?;
             sim.x = x0;
             sim.trim_sticks = s.trim_sticks;
             sim.set_load_jacobians();
@@ -464,6 +467,17 @@ impl Simulation {
         self.init_blade_acceleration();
         self.refresh();
     }
+}
+
+/// `v`, which must hold exactly `len` values (the model's: its layout's), in an array of `N`
+/// padded with zeros; else a [`ModelError::State`] naming `what`.
+fn padded<const N: usize>(v: &[f64], len: usize, what: &str) -> Result<[f64; N], ModelError> {
+    if v.len() != len || len > N {
+        return Err(ModelError::State(format!("{what} length {} (this model has {len})", v.len())));
+    }
+    let mut out = [0.0; N];
+    out[..len].copy_from_slice(v);
+    Ok(out)
 }
 
 /// Round a time to the grid of 2⁻³⁰ s (exact in f64 up to 8·10⁶ s).

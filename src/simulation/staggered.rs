@@ -3,9 +3,10 @@
 
 use super::evaluation::{blade_acceleration, finite, step_error, CachedEval};
 use super::load_jacobians::{LinearLoads, LoadJacobians};
-use crate::integrate::{EmbeddedRk, Newmark};
+use super::blade_newmark::BladeNewmark;
+use crate::integrate::EmbeddedRk;
 use crate::physics::controls::Sticks;
-use crate::physics::helicopter::{Eval, Helicopter, StateVec, N_BLADE, N_SLOW, N_STATES};
+use crate::physics::helicopter::{Eval, Helicopter, Layout, StateVec, N_BLADE_MAX, N_SLOW, N_STATES};
 use crate::vocabulary::{Inputs, ModelError};
 use nalgebra::Vector3;
 
@@ -20,18 +21,18 @@ pub(super) struct StepHistory {
     pub(super) k1: Option<(f64, [f64; N_SLOW])>,
     /// Integrator 2's linearised-load defect at the end of the last step (true minus linearised
     /// generalized loads) and that step's length.
-    pub(super) defect: Option<(f64, [f64; N_BLADE])>,
+    pub(super) defect: Option<(f64, [f64; N_BLADE_MAX])>,
 }
 
 /// The parts of a [`Simulation`](super::Simulation) the staggered schemes work on
 /// (docs/model.md §11).
 pub(super) struct Staggered<'a> {
     pub(super) heli: &'a Helicopter,
-    pub(super) newmark: &'a mut Newmark<N_BLADE>,
-    pub(super) nodes: &'a mut Vec<[f64; 2 * N_BLADE]>,
+    pub(super) newmark: &'a mut BladeNewmark,
+    pub(super) nodes: &'a mut Vec<BladeNode>,
     pub(super) t: &'a mut f64,
     pub(super) x: &'a mut StateVec,
-    pub(super) blade_acc: &'a mut [f64; N_BLADE],
+    pub(super) blade_acc: &'a mut [f64; N_BLADE_MAX],
     pub(super) last_eval: &'a mut Option<CachedEval>,
     pub(super) jac: &'a LoadJacobians,
     pub(super) history: &'a mut StepHistory,
@@ -88,7 +89,7 @@ impl Staggered<'_> {
             }
             let t0 = *self.t;
             let y0: [f64; N_SLOW] = self.x[..N_SLOW].try_into().unwrap();
-            let (z0, a0) = (blade_part(self.x), *self.blade_acc);
+            let (z0, a0) = (blade_part(heli.layout, self.x), *self.blade_acc);
             let (e0, k1) = self.model_at_start(dp)?;
             // (1) predictor: Newmark with the loads linearised about the start and the slow
             // states extrapolated along their first stage (no model evaluation; the corrector
@@ -99,9 +100,9 @@ impl Staggered<'_> {
                     ys[i] = y0[i] + d * k1[i];
                 }
             };
-            let predictor = LinearLoads { q0: Helicopter::blade_loads(&e0), z0, y0, t0, defect: None, jac: self.jac };
+            let predictor = LinearLoads { q0: heli.blade_loads(&e0), z0, y0, t0, defect: None, jac: self.jac };
             let predictor = NewmarkLoads::Linear(&predictor);
-            run_newmark(self.newmark, self.nodes, t0, h, max_sub, &extrapolated, z0, a0, &predictor)?;
+            run_newmark(heli.layout, self.newmark, self.nodes, t0, h, max_sub, &extrapolated, z0, a0, &predictor)?;
             // (2) Dormand-Prince, adaptive, on the slow states (its first stage k1 is kept for
             // the repetition (4))
             let mut y = y0;
@@ -114,7 +115,9 @@ impl Staggered<'_> {
             let mut a1 = a0;
             // the blade states the Dormand-Prince step was computed with, at its end
             let mut z_used = [0.0; N_STATES];
-            interpolate_nodes(self.nodes, t0, t0 + h, t0 + taken, &mut z_used);
+            interpolate_nodes(heli.layout, self.nodes, t0, t0 + h, t0 + taken, &mut z_used);
+            let z_used = blade_part(heli.layout, &z_used);
+            let nb = heli.layout.n_blade();
             for pass in 0..2 {
                 // (3)/(5) corrector over the step taken
                 {
@@ -122,15 +125,16 @@ impl Staggered<'_> {
                         let theta = if taken > 0.0 { ((tt - t0) / taken).clamp(0.0, 1.0) } else { 1.0 };
                         dp.dense(theta, ys);
                     };
-                    (z1, a1) = run_newmark(self.newmark, self.nodes, t0, taken, max_sub, &dense, z0, a0, &loads)?;
+                    (z1, a1) =
+                        run_newmark(heli.layout, self.newmark, self.nodes, t0, taken, max_sub, &dense, z0, a0, &loads)?;
                 }
                 if pass == 1 {
                     break;
                 }
                 // converged when the corrected blade states agree with the ones the step used
                 let (rt, at) = (dp.rtol, dp.atol);
-                let err = (0..2 * N_BLADE)
-                    .map(|i| (z1[i] - z_used[N_SLOW + i]).abs() / (at + rt * z1[i].abs()))
+                let err = (0..2 * nb)
+                    .map(|i| (z1[i] - z_used[i]).abs() / (at + rt * z1[i].abs()))
                     .fold(0.0, f64::max);
                 if err <= 1.0 {
                     break;
@@ -144,7 +148,7 @@ impl Staggered<'_> {
             }
             *self.t = if (t0 + taken - t_end).abs() <= eps { t_end } else { t0 + taken };
             self.x[..N_SLOW].copy_from_slice(&y);
-            set_blade_part(self.x, &z1);
+            set_blade_part(heli.layout, self.x, &z1);
             *self.blade_acc = a1;
             // the derivative at the new point: the next step's first stage (its blade states at
             // the start are exactly z1) and, at t_end, the outputs
@@ -174,7 +178,7 @@ impl Staggered<'_> {
             let t0 = *self.t;
             let t1 = if 1.01 * h >= t_end - t0 { t_end } else { t0 + h };
             let y0: [f64; N_SLOW] = self.x[..N_SLOW].try_into().unwrap();
-            let (z0, a0) = (blade_part(self.x), *self.blade_acc);
+            let (z0, a0) = (blade_part(heli.layout, self.x), *self.blade_acc);
             let (e0, k1) = self.model_at_start(rk)?;
             // the loads' curvature along the trajectory, which the linearisation misses: the last
             // step's end defect, growing as τ² (none after a restart)
@@ -182,7 +186,7 @@ impl Staggered<'_> {
                 Some((hp, d)) if *hp > 0.0 => Some((*d, 1.0 / (hp * hp))),
                 _ => None,
             };
-            let lin = LinearLoads { q0: Helicopter::blade_loads(&e0), z0, y0, t0, defect, jac: self.jac };
+            let lin = LinearLoads { q0: heli.blade_loads(&e0), z0, y0, t0, defect, jac: self.jac };
             let loads = NewmarkLoads::Linear(&lin);
             // (1) Newmark over [t0, t1] with the slow states extrapolated along the Taylor
             // polynomial y0 + τ k1 + τ²/2 ÿ, the curvature ÿ from the first stages of this step
@@ -203,7 +207,7 @@ impl Staggered<'_> {
                 }
             };
             let (mut z1, mut a1) =
-                run_newmark(self.newmark, self.nodes, t0, t1 - t0, max_sub, &extrapolated, z0, a0, &loads)?;
+                run_newmark(heli.layout, self.newmark, self.nodes, t0, t1 - t0, max_sub, &extrapolated, z0, a0, &loads)?;
             // (2) the adaptive step on the slow states
             let mut y = y0;
             let mut t = t0;
@@ -216,7 +220,7 @@ impl Staggered<'_> {
             self.x[..N_SLOW].copy_from_slice(&y);
             let end = if t.to_bits() == t1.to_bits() {
                 // the last stage is f(t1, y1, z1)
-                set_blade_part(self.x, &z1);
+                set_blade_part(heli.layout, self.x, &z1);
                 let (te, xe, e) = last.expect("a step evaluates the model");
                 debug_assert!(te == t && xe == *self.x);
                 e
@@ -227,24 +231,27 @@ impl Staggered<'_> {
                     let theta = if taken > 0.0 { ((tt - t0) / taken).clamp(0.0, 1.0) } else { 1.0 };
                     rk.dense(theta, ys);
                 };
-                (z1, a1) = run_newmark(self.newmark, self.nodes, t0, taken, max_sub, &dense, z0, a0, &loads)?;
-                set_blade_part(self.x, &z1);
+                (z1, a1) =
+                    run_newmark(heli.layout, self.newmark, self.nodes, t0, taken, max_sub, &dense, z0, a0, &loads)?;
+                set_blade_part(heli.layout, self.x, &z1);
                 self.model_at_end(rk)
             };
             // the linearisation's error at the new point, for the next step
             {
-                let mut ql = [0.0; N_BLADE];
+                let nb = heli.layout.n_blade();
+                let mut ql = [0.0; N_BLADE_MAX];
                 let ys: [f64; N_SLOW] = self.x[..N_SLOW].try_into().unwrap();
-                lin.linear(&self.x[N_SLOW..N_SLOW + N_BLADE], &self.x[N_SLOW + N_BLADE..], &ys, &mut ql);
-                let qt = Helicopter::blade_loads(&end);
-                let mut d = [0.0; N_BLADE];
-                for i in 0..N_BLADE {
+                let z = blade_part(heli.layout, self.x);
+                lin.linear(&z[..nb], &z[nb..2 * nb], &ys, &mut ql);
+                let qt = heli.blade_loads(&end);
+                let mut d = [0.0; N_BLADE_MAX];
+                for i in 0..nb {
                     d[i] = qt[i] - ql[i];
                 }
                 self.history.defect = if d.iter().all(|v| v.is_finite()) { Some((*self.t - t0, d)) } else { None };
             }
             // Newmark continues from the true blade accelerations at the new point
-            *self.blade_acc = if end.dx.iter().all(|v| v.is_finite()) { blade_acceleration(&end) } else { a1 };
+            *self.blade_acc = if end.dx.iter().all(|v| v.is_finite()) { blade_acceleration(heli, &end) } else { a1 };
             *self.last_eval = Some(CachedEval { t: *self.t, x: *self.x, inputs, shear, e: end });
         }
         *self.t = t_end;
@@ -259,26 +266,46 @@ enum NewmarkLoads<'a> {
     Linear(&'a LinearLoads<'a>),
 }
 
-pub(super) fn blade_part(x: &StateVec) -> [f64; 2 * N_BLADE] {
-    x[N_SLOW..].try_into().unwrap()
+/// The blade states (z, ż) in Newmark's order: `n_blade` coordinates, then their rates.
+pub(super) type BladeNode = [f64; 2 * N_BLADE_MAX];
+
+/// The blade states of `x` in Newmark's order ([`Layout::blade_q`], [`Layout::blade_qd`]).
+pub(super) fn blade_part(lay: Layout, x: &StateVec) -> BladeNode {
+    let nb = lay.n_blade();
+    let mut z = [0.0; 2 * N_BLADE_MAX];
+    for k in 0..nb {
+        z[k] = x[lay.blade_q(k)];
+        z[nb + k] = x[lay.blade_qd(k)];
+    }
+    z
 }
-pub(super) fn set_blade_part(x: &mut StateVec, z: &[f64; 2 * N_BLADE]) {
-    x[N_SLOW..].copy_from_slice(z);
+/// The inverse of [`blade_part`].
+pub(super) fn set_blade_part(lay: Layout, x: &mut StateVec, z: &BladeNode) {
+    let nb = lay.n_blade();
+    set_blade_states(lay, x, &z[..nb], &z[nb..2 * nb]);
+}
+/// Blade coordinates `q` and rates `qd` (Newmark's order) into the state.
+fn set_blade_states(lay: Layout, x: &mut StateVec, q: &[f64], qd: &[f64]) {
+    for k in 0..lay.n_blade() {
+        x[lay.blade_q(k)] = q[k];
+        x[lay.blade_qd(k)] = qd[k];
+    }
 }
 
 /// Hermite-cubic interpolation of the blade states (z, ż) recorded at `nodes` (uniform sub-steps
 /// over [t0, t1]) at time t, written into the blade part of x; exactly the last node for t ≥ t1.
-fn interpolate_nodes(nodes: &[[f64; 2 * N_BLADE]], t0: f64, t1: f64, t: f64, x: &mut StateVec) {
+fn interpolate_nodes(lay: Layout, nodes: &[BladeNode], t0: f64, t1: f64, t: f64, x: &mut StateVec) {
     let n = nodes.len() - 1;
     let h = t1 - t0;
     if n == 0 || h <= 0.0 {
-        x[N_SLOW..].copy_from_slice(&nodes[0]);
+        set_blade_part(lay, x, &nodes[0]);
         return;
     }
     if t >= t1 {
-        x[N_SLOW..].copy_from_slice(&nodes[n]);
+        set_blade_part(lay, x, &nodes[n]);
         return;
     }
+    let nb = lay.n_blade();
     let hs = h / n as f64;
     let s = ((t - t0) / hs).clamp(0.0, n as f64);
     let k = (s as usize).min(n - 1);
@@ -292,13 +319,13 @@ fn interpolate_nodes(nodes: &[[f64; 2 * N_BLADE]], t0: f64, t1: f64, t: f64, x: 
     let d10 = 3.0 * th * th - 4.0 * th + 1.0;
     let d01 = (-6.0 * th * th + 6.0 * th) / hs;
     let d11 = 3.0 * th * th - 2.0 * th;
-    for i in 0..N_BLADE {
+    for i in 0..nb {
         // velocities' own derivative (acceleration) is not stored: interpolate ż linearly in
         // between through the Hermite derivative of z, consistent to second order
-        let z = h00 * a[i] + h10 * hs * a[N_BLADE + i] + h01 * b[i] + h11 * hs * b[N_BLADE + i];
-        let zd = d00 * a[i] + d10 * a[N_BLADE + i] + d01 * b[i] + d11 * b[N_BLADE + i];
-        x[N_SLOW + i] = z;
-        x[N_SLOW + N_BLADE + i] = zd;
+        let z = h00 * a[i] + h10 * hs * a[nb + i] + h01 * b[i] + h11 * hs * b[nb + i];
+        let zd = d00 * a[i] + d10 * a[nb + i] + d01 * b[i] + d11 * b[nb + i];
+        x[lay.blade_q(i)] = z;
+        x[lay.blade_qd(i)] = zd;
     }
 }
 
@@ -308,7 +335,7 @@ fn interpolate_nodes(nodes: &[[f64; 2 * N_BLADE]], t0: f64, t1: f64, t: f64, x: 
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
 fn slow_rhs<'a>(
     heli: &'a Helicopter,
-    nodes: &'a [[f64; 2 * N_BLADE]],
+    nodes: &'a [BladeNode],
     t0: f64,
     t1: f64,
     sticks: &'a Sticks,
@@ -319,7 +346,7 @@ fn slow_rhs<'a>(
     move |tt: f64, ys: &[f64], dy: &mut [f64]| {
         let mut x = [0.0; N_STATES];
         x[..N_SLOW].copy_from_slice(ys);
-        interpolate_nodes(nodes, t0, t1, tt, &mut x);
+        interpolate_nodes(heli.layout, nodes, t0, t1, tt, &mut x);
         let e = heli.eval_shear(tt, &x, sticks, wind, shear);
         dy.copy_from_slice(&e.dx[..N_SLOW]);
         if let Some(l) = last.as_deref_mut() {
@@ -332,20 +359,23 @@ fn slow_rhs<'a>(
 #[allow(clippy::too_many_arguments)]
 /// Newmark over [t0, t0 + h] in equal sub-steps of at most `max_sub`, recording the nodes.
 fn run_newmark(
-    nm: &mut Newmark<N_BLADE>,
-    nodes: &mut Vec<[f64; 2 * N_BLADE]>,
+    lay: Layout,
+    nm: &mut BladeNewmark,
+    nodes: &mut Vec<BladeNode>,
     t0: f64,
     h: f64,
     max_sub: f64,
     slow: &dyn Fn(f64, &mut [f64; N_SLOW]),
-    z0: [f64; 2 * N_BLADE],
-    a0: [f64; N_BLADE],
+    z0: BladeNode,
+    a0: [f64; N_BLADE_MAX],
     loads: &NewmarkLoads,
-) -> Result<([f64; 2 * N_BLADE], [f64; N_BLADE]), ModelError> {
+) -> Result<(BladeNode, [f64; N_BLADE_MAX]), ModelError> {
     nodes.clear();
     nodes.push(z0);
-    let mut q: [f64; N_BLADE] = z0[..N_BLADE].try_into().unwrap();
-    let mut qd: [f64; N_BLADE] = z0[N_BLADE..].try_into().unwrap();
+    let nb = lay.n_blade();
+    let (mut q, mut qd) = ([0.0; N_BLADE_MAX], [0.0; N_BLADE_MAX]);
+    q[..nb].copy_from_slice(&z0[..nb]);
+    qd[..nb].copy_from_slice(&z0[nb..2 * nb]);
     let mut a = a0;
     // sub-steps of at most max_sub (1 + 1e-6): the factor keeps the 2⁻³⁰ s time grid (1e-7 of
     // a 0.01 s step) and ulp-level changes of h from changing their number
@@ -359,9 +389,8 @@ fn run_newmark(
             NewmarkLoads::Model { heli, sticks, wind, shear } => {
                 let mut x = [0.0; N_STATES];
                 x[..N_SLOW].copy_from_slice(&ys);
-                x[N_SLOW..N_SLOW + N_BLADE].copy_from_slice(zq);
-                x[N_SLOW + N_BLADE..].copy_from_slice(zv);
-                f.copy_from_slice(&heli.blade_loads_at(&x, sticks, wind, *shear));
+                set_blade_states(lay, &mut x, zq, zv);
+                f.copy_from_slice(&heli.blade_loads_at(&x, sticks, wind, *shear)[..nb]);
             }
         }
         if f.iter().all(|v| v.is_finite()) {
@@ -372,17 +401,17 @@ fn run_newmark(
     };
     for k in 0..n_sub {
         let t = t0 + k as f64 * hs;
-        nm.step(&mut load, t, hs, &mut q, &mut qd, &mut a)?;
+        nm.step(&mut load, t, hs, &mut q[..nb], &mut qd[..nb], &mut a[..nb])?;
         if nm.last_singular() || !q.iter().chain(&qd).all(|v| v.is_finite()) {
             return Err(ModelError::Integration(format!("Newmark step failed at t = {t}")));
         }
-        let mut node = [0.0; 2 * N_BLADE];
-        node[..N_BLADE].copy_from_slice(&q);
-        node[N_BLADE..].copy_from_slice(&qd);
+        let mut node = [0.0; 2 * N_BLADE_MAX];
+        node[..nb].copy_from_slice(&q[..nb]);
+        node[nb..2 * nb].copy_from_slice(&qd[..nb]);
         nodes.push(node);
     }
-    let mut z = [0.0; 2 * N_BLADE];
-    z[..N_BLADE].copy_from_slice(&q);
-    z[N_BLADE..].copy_from_slice(&qd);
+    let mut z = [0.0; 2 * N_BLADE_MAX];
+    z[..nb].copy_from_slice(&q[..nb]);
+    z[nb..2 * nb].copy_from_slice(&qd[..nb]);
     Ok((z, a))
 }

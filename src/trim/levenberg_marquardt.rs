@@ -1,7 +1,8 @@
 //! The default trim: Levenberg-Marquardt on the 16 scaled residuals (six body accelerations,
-//! ten periodic rates) with a forward-difference Jacobian (docs/model.md §10).
+//! ten periodic rates; three more per further main-rotor flap mode) with a forward-difference
+//! Jacobian (docs/model.md §10).
 
-use super::{converged, failure, fd_columns, residuals, Clock, TrimCondition, TrimFailure};
+use super::{converged, failure, residuals, Clock, TrimCondition, TrimFailure};
 use crate::physics::helicopter::Helicopter;
 use nalgebra::{DMatrix, DVector};
 
@@ -9,16 +10,16 @@ use nalgebra::{DMatrix, DVector};
 pub(super) fn solve(
     h: &Helicopter,
     c: &TrimCondition,
-    unknowns: &mut [f64; 16],
+    unknowns: &mut [f64],
     max_iter: usize,
     evals: &mut usize,
     clock: &mut Clock,
 ) -> Result<usize, TrimFailure> {
-    let n = 16;
-    let mut r = [0.0; 16];
-    let f = |u: &[f64; 16], out: &mut [f64; 16], evals: &mut usize| {
+    let n = unknowns.len();
+    let mut r = vec![0.0; n];
+    let f = |u: &[f64], out: &mut [f64], evals: &mut usize| {
         *evals += 1;
-        residuals(h, c, &u[0..6], &u[6..16], out);
+        residuals(h, c, &u[0..6], &u[6..], out);
     };
     f(unknowns, &mut r, evals);
     let mut mu_lm = 1e-6;
@@ -31,20 +32,17 @@ pub(super) fn solve(
             return Err(failure(it, &r, "non-finite residual"));
         }
         clock.tick(it, &r).map_err(|reason| failure(it, &r, reason))?;
-        fd_columns(
-            unknowns,
-            &r,
-            |u| {
-                let mut o = [0.0; 16];
-                f(u, &mut o, evals);
-                o
-            },
-            |j, d| {
-                for i in 0..n {
-                    jac[(i, j)] = d[i];
-                }
-            },
-        );
+        // forward differences, step 1e-7·(1 + |x_j|) (as `fd_columns`)
+        let mut o = vec![0.0; n];
+        for j in 0..n {
+            let mut xp = unknowns.to_vec();
+            let step = 1e-7 * (1.0 + unknowns[j].abs());
+            xp[j] += step;
+            f(&xp, &mut o, evals);
+            for i in 0..n {
+                jac[(i, j)] = (o[i] - r[i]) / step;
+            }
+        }
         let rv = DVector::from_column_slice(&r);
         let jt = jac.transpose();
         let jtj = &jt * &jac;
@@ -60,15 +58,15 @@ pub(super) fn solve(
                 mu_lm *= 10.0;
                 continue;
             };
-            let mut trial = *unknowns;
+            let mut trial = unknowns.to_vec();
             for i in 0..n {
                 trial[i] += delta[i];
             }
-            let mut rt = [0.0; 16];
+            let mut rt = vec![0.0; n];
             f(&trial, &mut rt, evals);
             let ct: f64 = rt.iter().map(|v| v * v).sum();
             if ct.is_finite() && ct < cost {
-                *unknowns = trial;
+                unknowns.copy_from_slice(&trial);
                 r = rt;
                 mu_lm = (mu_lm * 0.1).max(1e-12);
                 accepted = true;

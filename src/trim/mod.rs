@@ -20,7 +20,7 @@ mod levenberg_marquardt;
 
 use crate::physics::atmosphere::G0;
 use crate::physics::controls::Sticks;
-use crate::physics::helicopter::{ix, Helicopter, StateVec, N_STATES};
+use crate::physics::helicopter::{ix, Helicopter, Layout, StateVec, N_STATES};
 use std::time::Instant;
 
 /// The trim method.
@@ -97,8 +97,9 @@ const TOL_ANG: f64 = 1e-6;
 const TOL_PERIODIC: f64 = 1e-9;
 
 /// The state for the trim variables `v = [coll, lat, lon, ped (fractions of travel), θ, φ]` and
-/// the periodic states `z = [q main 3, q tail 3, λ main 3, λ tail]` (docs/model.md §10).
-fn build_state(c: &TrimCondition, theta: f64, phi: f64, z: &[f64]) -> StateVec {
+/// the periodic states `z = [q main 3, q tail 3, λ main 3, λ tail, q main modes 2..N (3 each)]`
+/// (docs/model.md §10).
+fn build_state(lay: Layout, c: &TrimCondition, theta: f64, phi: f64, z: &[f64]) -> StateVec {
     let mut x = [0.0; N_STATES];
     let v = c.airspeed;
     // body velocity with sideslip β and the α that gives flight-path angle γ:
@@ -119,14 +120,23 @@ fn build_state(c: &TrimCondition, theta: f64, phi: f64, z: &[f64]) -> StateVec {
     x[ix::FLAP_T..ix::FLAP_T + 3].copy_from_slice(&z[3..6]);
     x[ix::LAM..ix::LAM + 3].copy_from_slice(&z[6..9]);
     x[ix::LAM_T] = z[9];
+    let extra = 3 * (lay.modes - 1);
+    x[lay.extra()..lay.extra() + extra].copy_from_slice(&z[10..10 + extra]);
     x
 }
 
+/// Number of trim unknowns (and residuals): 16, and three more per further main-rotor mode.
+pub fn unknowns(h: &Helicopter) -> usize {
+    16 + 3 * (h.layout.modes - 1)
+}
+
 /// Scaled residuals: 6 body accelerations (in units of the tolerances' base: g and rad/s²),
-/// then the 10 periodic-state rates (flap accelerations / Ω², inflow rates / Ω).
+/// then the 10 periodic-state rates (flap accelerations / Ω², inflow rates / Ω), then the flap
+/// accelerations / Ω² of main-rotor modes 2..N ([`unknowns`] in all).
 fn residuals(h: &Helicopter, c: &TrimCondition, v: &[f64], z: &[f64], out: &mut [f64]) {
     let sticks = Sticks::from_array([v[0] * 100.0, v[1] * 100.0, v[2] * 100.0, v[3] * 100.0]);
-    let x = build_state(c, v[4], v[5], z);
+    let lay = h.layout;
+    let x = build_state(lay, c, v[4], v[5], z);
     let e = h.eval(0.0, &x, &sticks, &nalgebra::Vector3::zeros());
     for k in 0..3 {
         out[k] = e.dx[k] / G0;
@@ -139,13 +149,16 @@ fn residuals(h: &Helicopter, c: &TrimCondition, v: &[f64], z: &[f64], out: &mut 
         out[12 + k] = e.dx[ix::LAM + k] / om;
     }
     out[15] = e.dx[ix::LAM_T] / omt;
+    for k in 0..3 * (lay.modes - 1) {
+        out[16 + k] = e.dx[lay.extra_rates() + k] / (om * om);
+    }
 }
 
 /// Largest body acceleration (m/s², rad/s²) and scaled periodic rate of the residuals.
 fn norms(r: &[f64]) -> (f64, f64, f64) {
     let lin = r[0..3].iter().fold(0.0f64, |m, v| m.max(v.abs())) * G0;
     let ang = r[3..6].iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let per = r[6..16].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let per = r[6..].iter().fold(0.0f64, |m, v| m.max(v.abs()));
     (lin, ang, per)
 }
 
@@ -160,8 +173,9 @@ fn failure(iterations: usize, r: &[f64], reason: impl Into<String>) -> TrimFailu
     TrimFailure { iterations, residual_linear: l, residual_angular: a, reason: reason.into() }
 }
 
-/// Initial guess: centred sticks, level attitude, momentum-theory inflow.
-fn initial_guess(h: &Helicopter, c: &TrimCondition) -> [f64; 16] {
+/// Initial guess: centred sticks, level attitude, momentum-theory inflow ([`unknowns`] values;
+/// the higher modes at rest).
+fn initial_guess(h: &Helicopter, c: &TrimCondition) -> Vec<f64> {
     let rho = crate::physics::atmosphere::isa(c.altitude).density;
     let ct = h.mass * G0 / (rho * h.main.area() * h.main.tip_speed().powi(2));
     let mu = c.airspeed / h.main.tip_speed();
@@ -170,7 +184,7 @@ fn initial_guess(h: &Helicopter, c: &TrimCondition) -> [f64; 16] {
     for _ in 0..50 {
         l0 = 0.5 * l0 + 0.5 * ct / (2.0 * (mu * mu + l0 * l0).sqrt());
     }
-    let mut g = [0.0; 16];
+    let mut g = vec![0.0; unknowns(h)];
     g[0..4].copy_from_slice(&[0.5, 0.5, 0.5, 0.5]);
     g[4] = 0.0;
     g[5] = 0.0;
@@ -238,7 +252,7 @@ impl Clock {
 /// The untrimmed starting state: level attitude, centred sticks, momentum-theory inflow.
 pub fn untrimmed_state(h: &Helicopter, c: &TrimCondition) -> StateVec {
     let g = initial_guess(h, c);
-    build_state(c, 0.0, 0.0, &g[6..16])
+    build_state(h.layout, c, 0.0, 0.0, &g[6..])
 }
 
 /// Trim the helicopter at a flight condition from the cold start (docs/model.md §10), with the
@@ -314,6 +328,8 @@ pub fn trim_from_with(
         u[9..12].copy_from_slice(&s.state[ix::FLAP_T..ix::FLAP_T + 3]);
         u[12..15].copy_from_slice(&s.state[ix::LAM..ix::LAM + 3]);
         u[15] = s.state[ix::LAM_T];
+        let (e, n) = (h.layout.extra(), unknowns(h) - 16);
+        u[16..].copy_from_slice(&s.state[e..e + n]);
     }
     let mut evals = 0;
     let iterations = match method {
@@ -323,16 +339,29 @@ pub fn trim_from_with(
         }
         TrimMethod::GradientDescent => {
             let mut clock = Clock::new(opts, "gradient descent");
-            gradient::solve(h, c, &mut u, 1_000_000, &mut evals, &mut clock)?
+            let Ok(mut u16) = <[f64; 16]>::try_from(u.as_slice()) else {
+                return Err(TrimFailure {
+                    iterations: 0,
+                    residual_linear: f64::NAN,
+                    residual_angular: f64::NAN,
+                    reason: format!(
+                        "the gradient descent trims one main-rotor flap mode, this model has {}; use Levenberg-Marquardt",
+                        h.layout.modes
+                    ),
+                });
+            };
+            let it = gradient::solve(h, c, &mut u16, 1_000_000, &mut evals, &mut clock)?;
+            u.copy_from_slice(&u16);
+            it
         }
     };
-    let mut r = [0.0; 16];
-    residuals(h, c, &u[0..6], &u[6..16], &mut r);
+    let mut r = vec![0.0; unknowns(h)];
+    residuals(h, c, &u[0..6], &u[6..], &mut r);
     let (l, a, _) = norms(&r);
     let sticks = Sticks::from_array([u[0] * 100.0, u[1] * 100.0, u[2] * 100.0, u[3] * 100.0]);
     Ok(Trim {
         sticks,
-        state: build_state(c, u[4], u[5], &u[6..16]),
+        state: build_state(h.layout, c, u[4], u[5], &u[6..]),
         iterations,
         evaluations: evals,
         seconds: t0.elapsed().as_secs_f64(),

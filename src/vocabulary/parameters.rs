@@ -82,6 +82,10 @@ pub struct Parameters {
     pub abs_tol: f64,
     /// Largest Newmark step, s (the blade modal system; docs/model.md §11).
     pub newmark_max_step: f64,
+    /// Root of the elastic blade: 0 clamped (the paper's), 1 hinged (docs/model.md §3).
+    pub blade_root: i32,
+    /// Flap modes of the elastic main-rotor blade, 1-4 (docs/model.md §3).
+    pub blade_modes: i32,
 }
 
 /// A parameter of the library that is not an FMU variable: its default and range.
@@ -122,6 +126,8 @@ impl Default for Parameters {
             rel_tol: REL_TOL.default,
             abs_tol: ABS_TOL.default,
             newmark_max_step: start(NewmarkMaxStep).real(),
+            blade_root: start(BladeRoot).integer(),
+            blade_modes: start(BladeModes).integer(),
         }
     }
 }
@@ -148,6 +154,8 @@ impl Parameters {
             Integrator => Integer(self.integrator.index()),
             AircraftFile => return None,
             NewmarkMaxStep => Real(self.newmark_max_step),
+            BladeRoot => Integer(self.blade_root),
+            BladeModes => Integer(self.blade_modes),
         })
     }
 
@@ -176,6 +184,8 @@ impl Parameters {
                     IntegratorKind::from_index(i).ok_or_else(|| ModelError::out_of_range(row, i as f64))?
             }
             (NewmarkMaxStep, Real(x)) => self.newmark_max_step = x,
+            (BladeRoot, Integer(i)) => self.blade_root = i,
+            (BladeModes, Integer(i)) => self.blade_modes = i,
             (p, value) => {
                 let row = parameter_row(p);
                 return Err(ModelError::WrongType {
@@ -202,6 +212,12 @@ impl Parameters {
         }
         for (t, x) in [(REL_TOL, self.rel_tol), (ABS_TOL, self.abs_tol)] {
             ModelError::check_number(t.name, x, Some(t.min), Some(t.max))?;
+        }
+        if !self.elastic_blade && self.blade_modes != 1 {
+            return Err(ModelError::Blade(format!(
+                "parameter `blade_modes` = {} needs `elastic_blade` = true: the articulated rigid blade has one flap mode",
+                self.blade_modes
+            )));
         }
         Ok(())
     }
@@ -244,8 +260,8 @@ mod tests {
         let check = |p: Parameters| p.validate().unwrap_err().to_string();
         let d = Parameters::default;
         assert_eq!(
-            check(Parameters { blade_frequency: 20.0, ..d() }),
-            "parameter `blade_frequency` = 20 is out of range: allowed [28, 1000]"
+            check(Parameters { blade_frequency: -1.0, ..d() }),
+            "parameter `blade_frequency` = -1 is out of range: allowed [0, 1000]"
         );
         assert_eq!(check(Parameters { nr: 0, ..d() }), "parameter `Nr` = 0 is out of range: allowed [1, 200]");
         assert_eq!(check(Parameters { mass: f64::NAN, ..d() }), "variable `mass` = NaN is not a finite number");

@@ -53,6 +53,8 @@ pub enum Param {
     Integrator,
     AircraftFile,
     NewmarkMaxStep,
+    BladeRoot,
+    BladeModes,
 }
 
 /// THE inputs, one entry each: `(field of Inputs, variant of Input, value reference, name,
@@ -154,11 +156,11 @@ use Type::{Boolean, Integer, Real, String as Str};
 
 /// The parameters, value references 1.. (the inputs are 100.., the outputs 200..).
 #[rustfmt::skip]
-const PARAMETER_ROWS: [Var; 16] = [
-    parameter(P(BladeFrequency), 1, "blade_frequency", Real, "rad/s", Start::Real(46.39), Some(28.0), Some(1000.0),
-        "first flap modal frequency of the elastic blade (rotating); the exact floor depends on the blade data and is checked at initialization"),
+const PARAMETER_ROWS: [Var; 18] = [
+    parameter(P(BladeFrequency), 1, "blade_frequency", Real, "rad/s", Start::Real(46.39), Some(0.0), Some(1000.0),
+        "rotating frequency of the tuned flap mode of the elastic blade: the first mode of the clamped blade, the first elastic mode (mode 2) of the hinged one; 0 = the blade's own stiffness; the attainable floor depends on the blade data and is checked at initialization"),
     parameter(P(ElasticBlade), 2, "elastic_blade", Boolean, "1", Start::Boolean(true), None, None,
-        "true: elastic blade (clamped finite-element beam); false: articulated rigid blade"),
+        "true: elastic blade (finite-element beam, root by blade_root); false: articulated rigid blade"),
     parameter(P(Nr), 3, "Nr", Integer, "1", Start::Integer(10), Some(1.0), Some(200.0),
         "number of span segments of the main rotor"),
     parameter(P(Nw), 4, "Nw", Integer, "1", Start::Integer(20), Some(4.0), Some(720.0),
@@ -187,6 +189,10 @@ const PARAMETER_ROWS: [Var; 16] = [
         "aircraft data file (JSON); a relative path is resolved against the FMU's resources directory, an absolute path is used as is"),
     parameter(P(NewmarkMaxStep), 16, "newmark_max_step", Real, "s", Start::Real(0.005), Some(1e-4), Some(0.05),
         "largest Newmark step of the blade modal system"),
+    parameter(P(BladeRoot), 17, "blade_root", Integer, "1", Start::Integer(0), Some(0.0), Some(1.0),
+        "root of the elastic blade: 0 clamped (the paper's cantilever), 1 hinged at the aircraft file's flap hinge offset with its hinge spring (the UH-60A's articulated blade; set blade_frequency = 0 for its own stiffness, blade_frequency then tunes mode 2, the first elastic mode)"),
+    parameter(P(BladeModes), 18, "blade_modes", Integer, "1", Start::Integer(1), Some(1.0), Some(4.0),
+        "number of flap modes of the elastic main-rotor blade (finite-element rotating modes), each in multi-blade coordinates; 1 with the articulated rigid blade"),
 ];
 
 /// The variables, in the order of `<ModelVariables>` (the 1-based index in this slice is the

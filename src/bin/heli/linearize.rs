@@ -4,7 +4,7 @@
 use crate::options::{self, HasModel, Model, Opt, Parsed};
 use crate::trim::{speeds, trim_row, TRIM_HEADER};
 use helielastic::linearize::{
-    derivative_names, linearize, modes, quasi_static_derivatives, step_study, INPUT_NAMES, STATE_NAMES, STEP_FACTOR,
+    derivative_names, linearize, modes, quasi_static_derivatives, step_study, INPUT_NAMES, STEP_FACTOR,
 };
 use helielastic::physics::helicopter::Helicopter;
 use helielastic::trim::{trim_from_with, trim_with, Trim, TrimCondition, TrimMethod, TrimOptions};
@@ -110,9 +110,10 @@ fn write_file(path: &Path, text: &str) -> Result<(), String> {
 }
 
 /// A matrix as CSV: a header of `state` and the column names, one row per state.
-fn matrix_csv(m: &nalgebra::DMatrix<f64>, columns: &[&str]) -> String {
+fn matrix_csv<S: AsRef<str>>(m: &nalgebra::DMatrix<f64>, columns: &[S]) -> String {
+    let columns: Vec<&str> = columns.iter().map(|c| c.as_ref()).collect();
     let mut s = format!("state,{}\n", columns.join(","));
-    for (i, name) in STATE_NAMES.iter().enumerate() {
+    for (i, name) in helielastic::linearize::state_names(m.nrows()).iter().enumerate() {
         s += name;
         for j in 0..m.ncols() {
             s += &format!(",{:.9e}", m[(i, j)]);
@@ -163,7 +164,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
         trim_csv += &format!("{}\n", trim_row(&heli, v, &t));
         let lin = linearize(&heli, &t, STEP_FACTOR);
         let name = label(v / unit);
-        write_file(&dir.join(format!("A_{name}.csv")), &matrix_csv(&lin.a, &STATE_NAMES))?;
+        write_file(&dir.join(format!("A_{name}.csv")), &matrix_csv(&lin.a, &helielastic::linearize::state_names(lin.a.nrows())))?;
         write_file(&dir.join(format!("B_{name}.csv")), &matrix_csv(&lin.b, &INPUT_NAMES))?;
         for m in modes(&lin.a) {
             modes_csv += &format!(
