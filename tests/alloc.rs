@@ -6,7 +6,10 @@
 //!   during fmi2Instantiate + fmi2SetupExperiment + fmi2EnterInitializationMode +
 //!   fmi2ExitInitializationMode (which builds and trims the model), i.e. what is live when
 //!   initialization is done;
-//! * a serialized FMU state (fmi2SerializedFMUstateSize) is below 16 KiB.
+//! * a serialized FMU state (fmi2SerializedFMUstateSize) is below 16 KiB;
+//!
+//! for the paper's clamped blade with 1 to 4 flap modes (`blade_modes`) and the hinged blade
+//! (`blade_root = 1`, its own stiffness) with 1 to 4 modes (issue 12).
 //!
 //! A counting `#[global_allocator]` wraps the system allocator; it counts only on the thread
 //! that switched counting on (a thread-local flag), so other test threads cannot disturb it.
@@ -95,13 +98,23 @@ fn counted<T>(f: impl FnOnce() -> T) -> (T, Counts) {
 const H: f64 = 0.01;
 const MIB: i64 = 1 << 20;
 
-fn params(integrator: i32) -> Vec<(u32, Val)> {
-    vec![
+/// The blades the test runs: (blade_root, blade_modes).
+const BLADES: [(i32, i32); 8] = [(0, 1), (0, 2), (0, 3), (0, 4), (1, 1), (1, 2), (1, 3), (1, 4)];
+
+fn params(integrator: i32, (root, modes): (i32, i32)) -> Vec<(u32, Val)> {
+    let mut p = vec![
         (vr("Nr"), Val::Int(10)),
         (vr("Nw"), Val::Int(20)),
         (vr("elastic_blade"), Val::Bool(true)),
         (vr("integrator"), Val::Int(integrator)),
-    ]
+        (vr("blade_root"), Val::Int(root)),
+        (vr("blade_modes"), Val::Int(modes)),
+    ];
+    if root == 1 {
+        // the hinged blade's own stiffness (46.39 rad/s is below what its mode 2 can reach)
+        p.push((vr("blade_frequency"), Val::Real(0.0)));
+    }
+    p
 }
 
 /// `n` steps each followed by fmi2GetReal of every output.
@@ -120,10 +133,12 @@ fn do_step_and_get_real_do_not_allocate_and_an_instance_is_small() {
     assert_eq!((c.allocs, c.bytes_allocated), (1, 800), "{c:?}");
     let vrs = output_vrs();
     let mut out = vec![0.0; vrs.len()];
-    for integrator in [0, 1, 2] {
+    for (integrator, blade) in [0, 1, 2].into_iter().flat_map(|i| BLADES.map(|b| (i, b))) {
+        let (root, modes) = blade;
+        let label = format!("integrator {integrator}, blade_root {root}, blade_modes {modes}");
         // ---- memory of one instance: live heap after initialization
         let args = InstantiateArgs::new("alloc");
-        let p = params(integrator);
+        let p = params(integrator, blade);
         let (mut f, init) = counted(|| {
             let mut f = Fmu::instantiate(&args);
             f.initialize(&p);
@@ -131,7 +146,7 @@ fn do_step_and_get_real_do_not_allocate_and_an_instance_is_small() {
         });
         let live = init.bytes_allocated as i64 - init.bytes_freed as i64;
         println!(
-            "integrator {integrator}: instantiate + initialization: {} allocations, {} bytes allocated, {} freed: {live} bytes live ({:.1} KiB); peak {:.1} KiB",
+            "{label}: instantiate + initialization: {} allocations, {} bytes allocated, {} freed: {live} bytes live ({:.1} KiB); peak {:.1} KiB",
             init.allocs,
             init.bytes_allocated,
             init.bytes_freed,
@@ -143,18 +158,15 @@ fn do_step_and_get_real_do_not_allocate_and_an_instance_is_small() {
         // ---- steady state: no allocation in fmi2DoStep and fmi2GetReal
         steps(&mut f, 5, &vrs, &mut out); // warm-up
         let ((), c) = counted(|| steps(&mut f, 200, &vrs, &mut out));
-        println!("integrator {integrator}: 200 x (fmi2DoStep + fmi2GetReal of {} outputs): {c:?}", vrs.len());
+        println!("{label}: 200 x (fmi2DoStep + fmi2GetReal of {} outputs): {c:?}", vrs.len());
         assert_eq!(c.allocs, 0, "fmi2DoStep/fmi2GetReal allocated in steady state: {c:?}");
         assert!(out.iter().all(|x| x.is_finite()));
 
         // ---- after an input change (fmi2SetReal itself may allocate: not counted)
         let ((), set) = counted(|| f.set_real(vr("collective_delta"), 0.5));
-        println!(
-            "integrator {integrator}: fmi2SetReal(collective_delta) itself: {} allocations (not required to be 0)",
-            set.allocs
-        );
+        println!("{label}: fmi2SetReal(collective_delta) itself: {} allocations (not required to be 0)", set.allocs);
         let ((), c) = counted(|| steps(&mut f, 50, &vrs, &mut out));
-        println!("integrator {integrator}: 50 steps right after fmi2SetReal: {c:?}");
+        println!("{label}: 50 steps right after fmi2SetReal: {c:?}");
         assert_eq!(c.allocs, 0, "fmi2DoStep/fmi2GetReal allocated after an input change: {c:?}");
         f.set_real(vr("wind_north"), 2.0);
         let ((), c) = counted(|| steps(&mut f, 50, &vrs, &mut out));
@@ -162,7 +174,7 @@ fn do_step_and_get_real_do_not_allocate_and_an_instance_is_small() {
 
         // ---- serialized state
         let n = f.serialized_state_size();
-        println!("integrator {integrator}: serialized FMU state: {n} bytes ({:.1} KiB)", n as f64 / 1024.0);
+        println!("{label}: serialized FMU state: {n} bytes ({:.1} KiB)", n as f64 / 1024.0);
         assert!(n < 16 * 1024, "serialized FMU state is {n} bytes, not below 16 KiB");
     }
 }

@@ -77,19 +77,20 @@ struct RotorSums {
     potential: f64,
 }
 
-fn rotor_sums(rotor: &Rotor, s_r: f64, x: &StateVec, flap: usize, flap_d: usize, c_bn: &Matrix3<f64>) -> RotorSums {
+/// `q`, `qd`: the rotor's multi-blade flap coordinates and rates, mode major (three per mode);
+/// the modes are orthogonal in the blade's mass (`∫mφ_iφ_j = M*_i δ_ij`, tests/blade_modes.rs).
+fn rotor_sums(rotor: &Rotor, s_r: f64, x: &StateVec, q: &[f64], qd: &[f64], c_bn: &Matrix3<f64>) -> RotorSums {
     let a = rotor.frame; // body -> rotor
     assert_eq!(rotor.det, 1.0, "the UH-60A rotors are right-handed in their frames");
     let om = rotor.omega;
     let (mb, irr) = (rotor.blade_mass, rotor.i_rr);
-    let (ms, s0, s1, wf) = (rotor.modes[0].m_star, rotor.modes[0].s0, rotor.modes[0].s1, rotor.modes[0].omega);
+    let n = rotor.n_modes();
     let vb = Vector3::new(x[0], x[1], x[2]);
     let w_b = Vector3::new(x[3], x[4], x[5]);
     let w = a * w_b;
     let rh = a * rotor.hub;
     let vh = a * (vb + w_b.cross(&rotor.hub));
     let k = Vector3::z();
-    let (q, qd) = (&x[flap..flap + 3], &x[flap_d..flap_d + 3]);
     let nw = rotor.nw();
     let wgt = rotor.blades as f64 / nw as f64;
     let point = if rotor.mass_in_airframe { 0.0 } else { 1.0 };
@@ -106,37 +107,59 @@ fn rotor_sums(rotor: &Rotor, s_r: f64, x: &StateVec, flap: usize, flap_d: usize,
         let psi = 2.0 * PI * j as f64 / nw as f64;
         let (s, c) = psi.sin_cos();
         let (er, et) = (Vector3::new(c, s, 0.0), Vector3::new(-s, c, 0.0));
-        let qj = q[0] + q[1] * c + q[2] * s;
-        let dq_dpsi = -q[1] * s + q[2] * c;
-        let dq_dt = qd[0] + qd[1] * c + qd[2] * s;
-        let qdj = dq_dt + om * dq_dpsi; // the material (rotating-frame) rate
-                                        // radial integrals of one blade at this station
-        let m_rho = er * s_r + k * (s0 * qj); // ∫ m ρ
-        let m_rhod = et * (s_r * om) + k * (s0 * qdj); // ∫ m ρ'
-        let jj = Matrix3::identity() * (irr + ms * qj * qj)
+        // the modal sums of one blade at this station: Σ S0 q, Σ S0 q̇, Σ S1 q, Σ S1 q̇, Σ M* q²,
+        // and of the time-derivative parts Σ S0 ∂q/∂t, Σ S1 ∂q/∂t, Σ M* (∂q/∂t)², Σ M* (∂q/∂ψ)², Σ M* ω² q²
+        let mut sums = [0.0; 10];
+        for i in 0..n {
+            let md = &rotor.modes[i];
+            let (q, qd) = (&q[3 * i..3 * i + 3], &qd[3 * i..3 * i + 3]);
+            let qj = q[0] + q[1] * c + q[2] * s;
+            let dq_dpsi = -q[1] * s + q[2] * c;
+            let dq_dt = qd[0] + qd[1] * c + qd[2] * s;
+            let qdj = dq_dt + om * dq_dpsi; // the material (rotating-frame) rate
+            for (acc, v) in sums.iter_mut().zip([
+                md.s0 * qj,
+                md.s0 * qdj,
+                md.s1 * qj,
+                md.s1 * qdj,
+                md.m_star * qj * qj,
+                md.s0 * dq_dt,
+                md.s1 * dq_dt,
+                md.m_star * dq_dt * dq_dt,
+                md.m_star * dq_dpsi * dq_dpsi,
+                md.m_star * md.omega * md.omega * qj * qj,
+            ]) {
+                *acc += v;
+            }
+        }
+        let [s0q, s0qd, s1q, s1qd, msq2, s0_dt, s1_dt, ms_dt2, ms_dpsi2, kq2] = sums;
+        // radial integrals of one blade at this station
+        let m_rho = er * s_r + k * s0q; // ∫ m ρ
+        let m_rhod = et * (s_r * om) + k * s0qd; // ∫ m ρ'
+        let jj = Matrix3::identity() * (irr + msq2)
             - er * er.transpose() * irr
-            - (er * k.transpose() + k * er.transpose()) * (s1 * qj)
-            - k * k.transpose() * (ms * qj * qj);
-        let m_rho_x_rhod = k * (irr * om) - et * (s1 * qdj) - er * (s1 * om * qj); // ∫ m ρ × ρ'
-                                                                                   // ∫ m v with v = V_h + ω × ρ + ρ'; the point mass at the hub excluded when the airframe has it
+            - (er * k.transpose() + k * er.transpose()) * s1q
+            - k * k.transpose() * msq2;
+        let m_rho_x_rhod = k * (irr * om) - et * s1qd - er * (om * s1q); // ∫ m ρ × ρ'
+                                                                         // ∫ m v with v = V_h + ω × ρ + ρ'; the point mass at the hub excluded when the airframe has it
         let mv = vh * (mb * point) + w.cross(&m_rho) + m_rhod;
         let m_rho_x_v = m_rho.cross(&vh) + jj * w + m_rho_x_rhod;
         out.p += a.transpose() * mv * wgt;
         out.h += a.transpose() * (rh.cross(&mv) + m_rho_x_v) * wgt;
         out.first += a.transpose() * (rh * (mb * point) + m_rho) * wgt;
         // v = v_g + v_Ω: v_Ω = Ω (r e_t + φ ∂q/∂ψ k), v_g = V_h + ω × ρ + φ ∂q/∂t k
-        let t0 = 0.5 * om * om * (irr + ms * dq_dpsi * dq_dpsi);
+        let t0 = 0.5 * om * om * (irr + ms_dpsi2);
         let t2 = 0.5
             * (mb * point * vh.norm_squared()
                 + 2.0 * vh.dot(&w.cross(&m_rho))
-                + 2.0 * s0 * dq_dt * vh.dot(&k)
+                + 2.0 * s0_dt * vh.dot(&k)
                 + w.dot(&(jj * w))
-                + 2.0 * s1 * dq_dt * w.cross(&er).dot(&k)
-                + ms * dq_dt * dq_dt);
+                + 2.0 * s1_dt * w.cross(&er).dot(&k)
+                + ms_dt2);
         out.t0 += t0 * wgt;
         out.t2 += t2 * wgt;
         // structural energy ½ M* ω² q² and gravity (−g·∫m X, the hub point's own with the airframe when it has it)
-        out.potential += (0.5 * ms * wf * wf * qj * qj - g_r.dot(&(rh * (mb * point) + m_rho))) * wgt;
+        out.potential += (0.5 * kq2 - g_r.dot(&(rh * (mb * point) + m_rho))) * wgt;
     }
     out
 }
@@ -154,8 +177,10 @@ fn invariants(h: &Helicopter, a: &Aircraft, elastic: bool, x: &StateVec) -> (Vec
         rigid_first_moment(a.main_rotor.hinge_offset_m, &a.main_rotor.rigid_blade)
     };
     let s_tail = rigid_first_moment(a.tail_rotor.hinge_offset_m, &a.tail_rotor.rigid_blade);
-    let main = rotor_sums(&h.main, s_main, x, ix::FLAP, ix::FLAP_D, &c);
-    let tail = rotor_sums(&h.tail, s_tail, x, ix::FLAP_T, ix::FLAP_TD, &c);
+    let (qm, qdm) = h.layout.main_flap(x);
+    let nm = 3 * h.layout.modes;
+    let main = rotor_sums(&h.main, s_main, x, &qm[..nm], &qdm[..nm], &c);
+    let tail = rotor_sums(&h.tail, s_tail, x, &x[ix::FLAP_T..ix::FLAP_T + 3], &x[ix::FLAP_TD..ix::FLAP_TD + 3], &c);
     let mut m_total = h.airframe_mass;
     for r in [&h.main, &h.tail] {
         if !r.mass_in_airframe {
@@ -176,11 +201,13 @@ fn invariants(h: &Helicopter, a: &Aircraft, elastic: bool, x: &StateVec) -> (Vec
     (p_n, h_cm, t2 - t0 + potential, m_total)
 }
 
-fn free_flight(elastic: bool) {
+/// `p` sets the blade (elastic or not, root, modes, frequency); the rest is the vacuum aircraft.
+fn free_flight(label: &str, p: Parameters) {
+    let elastic = p.elastic_blade;
     let a = vacuum_aircraft();
     // with no aerodynamics the span segments and azimuth stations only cost time: the fewest
     // the model allows (the inertial station sums are exact for Nw ≥ 3)
-    let p = Parameters { elastic_blade: elastic, nr: 1, nw: 4, ..Parameters::default() };
+    let p = Parameters { nr: 1, nw: 4, ..p };
     let h = Helicopter::new(&p, &a).unwrap();
     assert_eq!(h.main.damping_ratio, 0.0);
     assert_eq!(h.tail.damping_ratio, 0.0);
@@ -191,29 +218,37 @@ fn free_flight(elastic: bool) {
     x[ix::FLAP_D..ix::FLAP_D + 3].copy_from_slice(&[0.2, -0.3, 0.25]);
     x[ix::FLAP_T..ix::FLAP_T + 3].copy_from_slice(&[0.03, -0.02, 0.01]);
     x[ix::FLAP_TD..ix::FLAP_TD + 3].copy_from_slice(&[0.5, 0.4, -0.6]);
+    // the further modes: smaller deflections and rates of both signs
+    let lay = h.layout;
+    for k in 0..3 * (lay.modes - 1) {
+        let sign = if k % 2 == 0 { 1.0 } else { -1.0 };
+        x[lay.extra() + k] = sign * 0.004 / (1 + k / 3) as f64;
+        x[lay.extra_rates() + k] = -sign * 0.1 / (1 + k / 3) as f64;
+    }
+    let n_states = lay.n_states();
     let sticks = Sticks::centred();
     let (p0, h0, e0, m_total) = invariants(&h, &a, elastic, &x);
     let revolutions = 10.0;
     let t_end = revolutions * 2.0 * PI / h.main.omega;
     // Dormand-Prince 5(4) at rtol 1e-12: its local errors sum to far below the 1e-8 bound
-    let mut dp = EmbeddedRk::new(&DormandPrince, N_STATES, 1e-12, 1e-12);
+    let mut dp = EmbeddedRk::new(&DormandPrince, n_states, 1e-12, 1e-12);
     let mut f = |_t: f64, y: &[f64], dy: &mut [f64]| -> Result<(), ()> {
-        let xs: StateVec = y.try_into().unwrap();
-        dy.copy_from_slice(&h.eval(0.0, &xs, &sticks, &Vector3::zeros()).dx);
+        let mut xs: StateVec = [0.0; N_STATES];
+        xs[..n_states].copy_from_slice(y);
+        dy.copy_from_slice(&h.eval(0.0, &xs, &sticks, &Vector3::zeros()).dx[..n_states]);
         Ok(())
     };
     let (mut t, mut worst_h, mut worst_p, mut worst_e) = (0.0, 0.0f64, 0.0f64, 0.0f64);
     let mut y = x;
     let n_check = 100;
     for i in 1..=n_check {
-        dp.integrate(&mut f, &mut t, &mut y, t_end * i as f64 / n_check as f64).unwrap();
+        dp.integrate(&mut f, &mut t, &mut y[..n_states], t_end * i as f64 / n_check as f64).unwrap();
         let (p1, h1, e1, _) = invariants(&h, &a, elastic, &y);
         worst_h = worst_h.max((h1 - h0).norm() / h0.norm());
         let expected_p = p0 + Vector3::new(0.0, 0.0, m_total * G0 * t);
         worst_p = worst_p.max((p1 - expected_p).norm() / p0.norm());
         worst_e = worst_e.max((e1 - e0).abs());
     }
-    let label = if elastic { "elastic 46.39 rad/s" } else { "articulated" };
     let energy_scale = 0.5 * m_total * Vector3::new(x[0], x[1], x[2]).norm_squared()
         + 0.5 * h.main.blades as f64 * h.main.i_rr * (x[3] * x[3] + x[4] * x[4]);
     eprintln!(
@@ -233,10 +268,25 @@ fn free_flight(elastic: bool) {
 
 #[test]
 fn free_rotor_airframe_system_in_vacuum_conserves_momentum_and_the_jacobi_integral_elastic() {
-    free_flight(true);
+    free_flight("elastic 46.39 rad/s", Parameters::default());
 }
 
 #[test]
 fn free_rotor_airframe_system_in_vacuum_conserves_momentum_and_the_jacobi_integral_articulated() {
-    free_flight(false);
+    free_flight("articulated", Parameters { elastic_blade: false, ..Parameters::default() });
+}
+
+/// Several flap modes (issue 12): the modes' own S0, S1, M* couple to the hub and the airframe;
+/// a term left out for modes beyond the first (or a cross-coupling of modes the orthogonal modes
+/// do not have) breaks the invariants as for one mode.
+#[test]
+fn free_rotor_airframe_system_in_vacuum_conserves_momentum_and_the_jacobi_integral_several_modes() {
+    let d = Parameters::default;
+    // the hinged blade with its own stiffness, 2 and 4 modes (4: up to 8.6/rev)
+    for modes in [2, 4] {
+        let p = Parameters { blade_root: 1, blade_frequency: 0.0, blade_modes: modes, ..d() };
+        free_flight(&format!("hinged, own EI, {modes} modes"), p);
+    }
+    // the paper's clamped 46.39 rad/s blade with 2 modes (mode 2 at 8.9/rev)
+    free_flight("clamped 46.39 rad/s, 2 modes", Parameters { blade_modes: 2, ..d() });
 }

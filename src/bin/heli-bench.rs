@@ -5,7 +5,9 @@
 //!
 //! ```text
 //! heli-bench rtf  [--integrator 0|1|2] [--input-every-step] [--seconds 60] [--step 0.01] [--nr 10] [--nw 20] [--reps 3]
-//!                 [--rigid] [--no-get] [--trace] [--newmark-step S]  real-time factor through the C ABI (fmi2DoStep + fmi2GetReal)
+//!                 [--rigid] [--no-get] [--trace] [--newmark-step S] [--root 0|1] [--modes N]
+//!                                           real-time factor through the C ABI (fmi2DoStep + fmi2GetReal);
+//!                                           --root 1: the hinged blade with its own stiffness, --modes: blade_modes
 //! heli-bench grid [--seconds 2] [--reps 1]  cost per 0.01 s step (Simulation::advance) and per
 //!                                           Helicopter::eval for Nr × Nw, with a + b·Nr·Nw fits
 //! heli-bench trim [--reps 10]               trim::trim (Newton) at 100 kt, Nr = 10, Nw = 20
@@ -20,7 +22,8 @@
 //!                                           | newmark | newmark-factor: Newmark steps of the blade modes,
 //!                                           the effective matrix factored once / every step)
 //!                                           N times after the set-up, for instruction counting with
-//!                                           valgrind --tool=callgrind (count(N) − count(0)) / N
+//!                                           valgrind --tool=callgrind (count(N) − count(0)) / N;
+//!                                           dostep* take --root and --modes as rtf does
 //! ```
 
 #[path = "../../benches/common/fmu.rs"]
@@ -81,6 +84,19 @@ fn integrator_kind(i: i32) -> IntegratorKind {
 
 // ------------------------------------------------------------------------------------ rtf
 
+/// The FMU parameters of `--root 0|1` (1: hinged, with `blade_frequency = 0`, the blade's own
+/// stiffness) and `--modes N` (`blade_modes`), when given.
+fn blade_params(a: &Args) -> Vec<(&'static str, fmu::Val)> {
+    let mut p = Vec::new();
+    let root: i32 = a.get("--root", 0);
+    if root != 0 {
+        p.push(("blade_root", fmu::Val::Int(root)));
+        p.push(("blade_frequency", fmu::Val::Real(0.0)));
+    }
+    p.push(("blade_modes", fmu::Val::Int(a.get("--modes", 1))));
+    p
+}
+
 fn rtf(a: &Args) {
     let integrator: i32 = a.get("--integrator", 0);
     let seconds: f64 = a.get("--seconds", 60.0);
@@ -105,6 +121,7 @@ fn rtf(a: &Args) {
             ("elastic_blade", fmu::Val::Bool(elastic)),
             ("integrator", fmu::Val::Int(integrator)),
         ];
+        params.extend(blade_params(a));
         if let Some(s) = newmark_step {
             params.push(("newmark_max_step", fmu::Val::Real(s)));
         }
@@ -443,15 +460,19 @@ fn kernel(a: &Args) {
             }
         }
         "dostep" | "dostep1" | "dostep2" => {
-            let mut f = Fmu::standard(
-                10,
-                20,
-                match name.as_str() {
-                    "dostep1" => 1,
-                    "dostep2" => 2,
-                    _ => 0,
-                },
-            );
+            let integrator = match name.as_str() {
+                "dostep1" => 1,
+                "dostep2" => 2,
+                _ => 0,
+            };
+            let mut params = vec![
+                ("Nr", fmu::Val::Int(10)),
+                ("Nw", fmu::Val::Int(20)),
+                ("elastic_blade", fmu::Val::Bool(true)),
+                ("integrator", fmu::Val::Int(integrator)),
+            ];
+            params.extend(blade_params(a));
+            let mut f = Fmu::new("bench", &params);
             let vrs = output_vrs();
             let mut out = vec![0.0; vrs.len()];
             for _ in 0..n {

@@ -775,8 +775,8 @@ impl Rotor {
         let md = |i: usize| &self.modes[i];
         let mt = if self.mass_in_airframe { 0.0 } else { nb * self.blade_mass };
         let p = Vector3::z() * self.msum(|i| nb * md(i).s0 * q[3 * i]);
-        let mut force = l.aero_force + l.inertial_force - a_hub * mt - wdot.cross(&p)
-            - Vector3::z() * (nb * md(0).s0 * qdd[0]);
+        let mut force =
+            l.aero_force + l.inertial_force - a_hub * mt - wdot.cross(&p) - Vector3::z() * (nb * md(0).s0 * qdd[0]);
         let mut moment = l.aero_moment + l.inertial_moment - p.cross(a_hub) - self.inertia(q) * wdot
             + Vector3::new(-qdd[2], qdd[1], 0.0) * (0.5 * nb * md(0).s1);
         for i in 1..n {
@@ -989,9 +989,11 @@ mod tests {
                 let (qd, lam) = ([0.3, -0.2, 0.1], [0.05, 0.01, -0.02]);
                 let reference = reference_sums(rotor, &kin, &pitch, &q, &qd, &lam);
                 let sums = match &rotor.airfoil {
-                    Airfoil::Tables { grid, cd_increment } => rotor.blade_sums::<1, _>(&kin, &pitch, &q, &qd, &lam, |a, m| {
-                        Airfoil::tables_lanes(grid, *cd_increment, a, m)
-                    }),
+                    Airfoil::Tables { grid, cd_increment } => {
+                        rotor.blade_sums::<1, _>(&kin, &pitch, &q, &qd, &lam, |a, m| {
+                            Airfoil::tables_lanes(grid, *cd_increment, a, m)
+                        })
+                    }
                     Airfoil::Linear { a, cl_max, d0, d1, d2 } => {
                         rotor.blade_sums::<1, _>(&kin, &pitch, &q, &qd, &lam, |x, _| {
                             Airfoil::linear_lanes(*a, *cl_max, *d0, *d1, *d2, x)

@@ -61,7 +61,15 @@ impl BladeNewmark {
         each!(self, n => n.last_singular())
     }
     /// See [`Newmark::step`].
-    pub fn step<E, F>(&mut self, load: &mut F, t: f64, h: f64, x: &mut [f64], v: &mut [f64], a: &mut [f64]) -> Result<usize, E>
+    pub fn step<E, F>(
+        &mut self,
+        load: &mut F,
+        t: f64,
+        h: f64,
+        x: &mut [f64],
+        v: &mut [f64],
+        a: &mut [f64],
+    ) -> Result<usize, E>
     where
         F: FnMut(f64, &[f64], &[f64], &mut [f64]) -> Result<(), E>,
     {

@@ -1,9 +1,9 @@
 //! The staggered schemes (docs/model.md §11): Newmark-β on the blade modal system, an adaptive
 //! embedded Runge-Kutta pair on the slow states, and what passes between them.
 
+use super::blade_newmark::BladeNewmark;
 use super::evaluation::{blade_acceleration, finite, step_error, CachedEval};
 use super::load_jacobians::{LinearLoads, LoadJacobians};
-use super::blade_newmark::BladeNewmark;
 use crate::integrate::EmbeddedRk;
 use crate::physics::controls::Sticks;
 use crate::physics::helicopter::{Eval, Helicopter, Layout, StateVec, N_BLADE_MAX, N_SLOW, N_STATES};
@@ -133,9 +133,7 @@ impl Staggered<'_> {
                 }
                 // converged when the corrected blade states agree with the ones the step used
                 let (rt, at) = (dp.rtol, dp.atol);
-                let err = (0..2 * nb)
-                    .map(|i| (z1[i] - z_used[i]).abs() / (at + rt * z1[i].abs()))
-                    .fold(0.0, f64::max);
+                let err = (0..2 * nb).map(|i| (z1[i] - z_used[i]).abs() / (at + rt * z1[i].abs())).fold(0.0, f64::max);
                 if err <= 1.0 {
                     break;
                 }
@@ -206,8 +204,18 @@ impl Staggered<'_> {
                     ys[i] = y0[i] + d * (k1[i] + 0.5 * d * curv[i]);
                 }
             };
-            let (mut z1, mut a1) =
-                run_newmark(heli.layout, self.newmark, self.nodes, t0, t1 - t0, max_sub, &extrapolated, z0, a0, &loads)?;
+            let (mut z1, mut a1) = run_newmark(
+                heli.layout,
+                self.newmark,
+                self.nodes,
+                t0,
+                t1 - t0,
+                max_sub,
+                &extrapolated,
+                z0,
+                a0,
+                &loads,
+            )?;
             // (2) the adaptive step on the slow states
             let mut y = y0;
             let mut t = t0;

@@ -41,6 +41,8 @@ fn opts() -> Vec<Opt<Settings>> {
         Opt::switch("--knots", "read --speed in knots (1 kt = 1852/3600 m/s)", |s: &mut Settings| s.knots = true),
         options::blade_frequency(options::blade_frequency_help()),
         options::rigid(),
+        options::root(),
+        options::modes(),
         options::nr(),
         options::nw(),
         options::mass(),
@@ -164,7 +166,10 @@ pub fn run(args: &[String]) -> Result<(), String> {
         trim_csv += &format!("{}\n", trim_row(&heli, v, &t));
         let lin = linearize(&heli, &t, STEP_FACTOR);
         let name = label(v / unit);
-        write_file(&dir.join(format!("A_{name}.csv")), &matrix_csv(&lin.a, &helielastic::linearize::state_names(lin.a.nrows())))?;
+        write_file(
+            &dir.join(format!("A_{name}.csv")),
+            &matrix_csv(&lin.a, &helielastic::linearize::state_names(lin.a.nrows())),
+        )?;
         write_file(&dir.join(format!("B_{name}.csv")), &matrix_csv(&lin.b, &INPUT_NAMES))?;
         for m in modes(&lin.a) {
             modes_csv += &format!(

@@ -194,7 +194,11 @@ pub fn blade_frequency<S: HasModel>(help: String) -> Opt<S> {
 
 /// The blade frequency as most commands describe it.
 pub fn blade_frequency_help() -> String {
-    format!("first flap frequency of the elastic blade (rotating), rad/s (default {})", defaults().blade_frequency)
+    format!(
+        "rotating frequency of the elastic blade's tuned flap mode (the clamped blade's first, the hinged blade's \
+         first elastic one), rad/s; 0 = the blade's own stiffness (default {})",
+        defaults().blade_frequency
+    )
 }
 
 /// `--rigid`.
@@ -202,6 +206,30 @@ pub fn rigid<S: HasModel>() -> Opt<S> {
     Opt::switch("--rigid", "the articulated rigid blade (1.035/rev) instead of the elastic blade", |s: &mut S| {
         s.model().params.elastic_blade = false
     })
+}
+
+/// `--root clamped|hinged` (the FMU's `blade_root`).
+pub fn root<S: HasModel>() -> Opt<S> {
+    let help = "root of the elastic blade (docs/model.md §3): clamped (the paper's cantilever, default) or hinged \
+                (at the aircraft file's flap hinge, with its hinge spring; blade_frequency then sets mode 2, \
+                the first elastic mode: give --blade-frequency 0 for the blade's own stiffness)";
+    Opt::value("--root", "clamped|hinged", help, |s: &mut S, v| {
+        s.model().params.blade_root = match v {
+            "clamped" | "0" => 0,
+            "hinged" | "1" => 1,
+            o => return Err(format!("`{o}`: use clamped or hinged")),
+        };
+        Ok(())
+    })
+}
+
+/// `--modes N` (the FMU's `blade_modes`).
+pub fn modes<S: HasModel>() -> Opt<S> {
+    let help = format!(
+        "flap modes of the elastic main-rotor blade, 1 to 4, each in multi-blade coordinates (default {})",
+        defaults().blade_modes
+    );
+    integer("--modes", "N", help, |p, n| p.blade_modes = n)
 }
 
 /// `--nr N`.

@@ -50,6 +50,8 @@ fn opts() -> Vec<Opt<Settings>> {
         }),
         options::integrator(),
         blade_frequency,
+        options::root(),
+        options::modes(),
         options::nr(),
         options::nw(),
         options::mass(),

@@ -68,6 +68,8 @@ fn opts() -> Vec<Opt<Settings>> {
         ),
         options::blade_frequency(options::blade_frequency_help()),
         options::rigid(),
+        options::root(),
+        options::modes(),
         options::nr(),
         options::nw(),
         options::mass(),
@@ -187,13 +189,13 @@ pub const TRIM_HEADER: &str = "speed_m_s,speed_kt,collective_pct,lateral_pct,lon
 pub fn trim_row(h: &Helicopter, v: f64, t: &Trim) -> String {
     let e = h.eval(0.0, &t.state, &t.sticks, &nalgebra::Vector3::zeros());
     let x = &t.state;
-    let tip = h.main.dphi_tip;
+    let [b0, b1c, b1s] = h.tip_path(x);
     let s = t.sticks;
     format!("{:.3},{:.2},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.6},{:.6},{:.6},{:.2},{:.1},{:.1},{:.1},{:.1},{:.1},{:.1},{},{},{:.4}",
         v, v / KNOT, s.collective, s.lateral, s.longitudinal, s.pedal,
         e.angles.theta0.to_degrees(), e.angles.a1c.to_degrees(), e.angles.b1c.to_degrees(), e.angles.theta0_tail.to_degrees(),
         x[7].to_degrees(), x[6].to_degrees(),
-        (tip * x[ix::FLAP]).to_degrees(), (tip * x[ix::FLAP + 1]).to_degrees(), (tip * x[ix::FLAP + 2]).to_degrees(),
+        b0.to_degrees(), b1c.to_degrees(), b1s.to_degrees(),
         x[ix::LAM], x[ix::LAM + 1], x[ix::LAM + 2], e.main.torque * h.main.omega / 1000.0,
         e.main_force_body.x, e.main_force_body.y, e.main_force_body.z,
         e.main_hub_moment_body.x, e.main_hub_moment_body.y, e.main_hub_moment_body.z,
