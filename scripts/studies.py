@@ -10,6 +10,7 @@ computed from those numbers with the thresholds stated next to them.
 """
 import glob
 import os
+import re
 import shutil
 import sys
 import time
@@ -539,8 +540,13 @@ def write_doc(a, b, c, dm, cs, ws, total):
 
     w("## CLI / model issues found by these studies\n")
     w(ISSUES_TEXT)
-    with open(os.path.join(DOCS, "results.md"), "w") as f:
-        f.write("\n".join(o))
+    # the sections other scripts generate (scripts/blade-modes-study, scripts/blade-config-study)
+    # are kept, after this one's
+    path = os.path.join(DOCS, "results.md")
+    old = open(path).read() if os.path.exists(path) else ""
+    kept = re.findall(r"<!-- generated: .*?<!-- end generated: [^>]*-->", old, re.S)
+    with open(path, "w") as f:
+        f.write("\n".join(o) + ("\n" + "\n\n".join(kept) + "\n" if kept else ""))
 
 
 ISSUES_TEXT = ""
