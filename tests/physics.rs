@@ -463,7 +463,7 @@ fn trim_sweep_has_the_collective_bucket_and_power_rise() {
     let vmin = x1
         - 0.5 * ((x1 - x0).powi(2) * (y1 - y2) - (x1 - x2).powi(2) * (y1 - y0))
             / ((x1 - x0) * (y1 - y2) - (x1 - x2) * (y1 - y0));
-    eprintln!("collective bucket minimum at {vmin:.1} m/s ({:.0} kt)", vmin / 0.514444);
+    eprintln!("collective bucket minimum at {vmin:.1} m/s ({:.0} kt)", vmin / helielastic::vocabulary::units::KNOT);
     // docs/model.md §12, UH-60A: minimum near 70-80 kt; accept 30-45 m/s (58-87 kt)
     assert!((30.0..=45.0).contains(&vmin), "minimum at {vmin}");
     // power rises at high speed (parasite power ∝ V³)

@@ -2,12 +2,12 @@
 //! quasi-static derivatives (docs/model.md §10; the library's `helielastic::linearize`).
 
 use crate::options::{self, HasModel, Model, Opt, Parsed};
-use crate::trim::{speeds, trim_row, TRIM_HEADER};
+use crate::trim::{speeds, trim_in_sweep, trim_row, TRIM_HEADER};
 use helielastic::linearize::{
     derivative_names, linearize, modes, quasi_static_derivatives, step_study, INPUT_NAMES, STEP_FACTOR,
 };
 use helielastic::physics::helicopter::Helicopter;
-use helielastic::trim::{trim_from_with, trim_with, Trim, TrimCondition, TrimMethod, TrimOptions};
+use helielastic::trim::{Trim, TrimCondition, TrimMethod, TrimOptions};
 use helielastic::vocabulary::units::KNOT;
 use std::path::{Path, PathBuf};
 
@@ -58,7 +58,9 @@ fn opts() -> Vec<Opt<Settings>> {
 }
 
 const OUTPUT_HELP: &str = "\
-At each airspeed, from the Levenberg-Marquardt trim (each speed starting from the last):
+At each airspeed, from the Levenberg-Marquardt trim (each speed starting from the last; a speed
+whose equilibrium needs a control outside its 0..100 % travel is reported on stderr, naming the
+control and its position, and left out of the files; exit status 1 at the end):
   DIR/A_<speed>.csv, DIR/B_<speed>.csv  A = df/dx (28 x 28) and B = df/du (28 x 4) of
       dx/dt = f(x, u) by central differences (steps 0.01 of a unit per state: 1 m/s, 1 deg/s,
       1 deg, 0.01 of inflow, 1 deg of flap, Omega x 1 deg of flap rate, 1 m; 0.01 % of stick).
@@ -154,15 +156,20 @@ pub fn run(args: &[String]) -> Result<(), String> {
     let mut trim_csv = format!("{TRIM_HEADER}\n");
     let topts = TrimOptions { max_seconds: None, progress: true };
     let mut prev: Option<Trim> = None;
+    let mut left_out = Vec::new();
     for v in list {
         let cond = TrimCondition::level(v, params.initial_altitude);
         let method = TrimMethod::LevenbergMarquardt;
-        let t = match prev.as_ref() {
-            Some(p) => trim_from_with(&heli, &cond, method, Some(p), &topts)
-                .or_else(|_| trim_with(&heli, &cond, method, &topts)),
-            None => trim_with(&heli, &cond, method, &topts),
-        }
-        .map_err(|e| format!("trim at {v} m/s: {e}"))?;
+        let t = match trim_in_sweep(&heli, &cond, method, prev.as_ref(), &topts) {
+            Ok(t) => t,
+            // no equilibrium within the controls' travel: said for this speed, the sweep goes on
+            Err(e) if !e.outside_travel.is_empty() => {
+                eprintln!("heli: trim at {v} m/s: {e} (no linear model at this speed)");
+                left_out.push(v);
+                continue;
+            }
+            Err(e) => return Err(format!("trim at {v} m/s: {e}")),
+        };
         trim_csv += &format!("{}\n", trim_row(&heli, v, &t));
         let lin = linearize(&heli, &t, STEP_FACTOR);
         let name = label(v / unit);
@@ -205,7 +212,11 @@ pub fn run(args: &[String]) -> Result<(), String> {
         crate::simulate::python_script("scripts/plot_modes.py", &[dir.as_os_str()]);
     }
     println!("{}", dir.display());
-    Ok(())
+    if left_out.is_empty() {
+        Ok(())
+    } else {
+        Err(format!("no trim within the controls' travel at {left_out:?} m/s (left out of the files)"))
+    }
 }
 
 #[cfg(test)]

@@ -2,7 +2,7 @@
 
 use crate::options::{self, HasModel, Model, Opt, Parsed};
 use helielastic::physics::helicopter::{ix, Helicopter};
-use helielastic::trim::{trim_from_with, trim_with, Trim, TrimCondition, TrimMethod, TrimOptions};
+use helielastic::trim::{trim_from_with, trim_with, Trim, TrimCondition, TrimFailure, TrimMethod, TrimOptions};
 use helielastic::vocabulary::units::KNOT;
 use std::io::Write;
 use std::path::PathBuf;
@@ -83,7 +83,8 @@ fn opts() -> Vec<Opt<Settings>> {
         Opt::switch(
             "--keep-going",
             "in a sweep, report a speed that does not trim on stderr, leave its row out and go on (exit \
-             status 1 at the end)",
+             status 1 at the end). A speed whose equilibrium needs a control outside its 0..100 % travel \
+             is always reported so (naming the control and the position) and the sweep goes on",
             |s: &mut Settings| s.keep_going = true,
         ),
     ]
@@ -140,28 +141,40 @@ pub fn run(args: &[String]) -> Result<(), String> {
     let topts = TrimOptions { max_seconds: s.max_seconds, progress: true };
     for v in list {
         let cond = TrimCondition::level(v, params.initial_altitude);
-        let t = match prev.as_ref() {
-            Some(p) => trim_from_with(&heli, &cond, s.method, Some(p), &topts)
-                .or_else(|_| trim_with(&heli, &cond, s.method, &topts)),
-            None => trim_with(&heli, &cond, s.method, &topts),
-        }
-        .map_err(|e| format!("trim at {v} m/s: {e}"));
+        let t = trim_in_sweep(&heli, &cond, s.method, prev.as_ref(), &topts);
         match t {
             Ok(t) => {
                 writeln!(out, "{}", trim_row(&heli, v, &t)).map_err(|e| e.to_string())?;
                 prev = Some(t);
             }
-            Err(e) if s.keep_going => {
-                eprintln!("heli: {e}");
+            // no equilibrium within the controls' travel is an answer about the aircraft, not a
+            // failure of the method: said for this speed, and the sweep goes on
+            Err(e) if s.keep_going || !e.outside_travel.is_empty() => {
+                eprintln!("heli: trim at {v} m/s: {e}");
                 failed.push(v);
             }
-            Err(e) => return Err(e),
+            Err(e) => return Err(format!("trim at {v} m/s: {e}")),
         }
     }
     if failed.is_empty() {
         Ok(())
     } else {
         Err(format!("no trim at {failed:?} m/s (rows left out)"))
+    }
+}
+
+/// One trim of a sweep: from the previous speed's trim if there is one, else (or if that fails)
+/// from the cold start.
+pub fn trim_in_sweep(
+    heli: &Helicopter,
+    cond: &TrimCondition,
+    method: TrimMethod,
+    prev: Option<&Trim>,
+    topts: &TrimOptions,
+) -> Result<Trim, TrimFailure> {
+    match prev {
+        Some(p) => trim_from_with(heli, cond, method, Some(p), topts).or_else(|_| trim_with(heli, cond, method, topts)),
+        None => trim_with(heli, cond, method, topts),
     }
 }
 
