@@ -181,6 +181,38 @@ def main():
                  f"{fmt(r.get('shear_pitch_10s_deg'))} | {fmt(r.get('shear_pitch_20s_deg'))} | "
                  f"{fmt(r.get('shear_time_to_30deg_s'))} {r.get('shear_note', '')} |")
     L.append("")
+    # the paper's findings revisited with the physically right (hinged) blade
+    h3, c46, art = "hinged-3", "clamped-46.39", "articulated"
+    d = lambda name, v, c: float(trims[name][v][c]) - float(trims[art][v][c])
+    big = max(abs(d(h3, v, c)) for v in trims[h3] if v in trims[art]
+              for c in ("collective_pct", "lateral_pct", "longitudinal_pct", "pedal_pct"))
+    big46 = max(abs(d(c46, v, c)) for v in trims[c46] if v in trims[art]
+                for c in ("collective_pct", "lateral_pct", "longitudinal_pct", "pedal_pct"))
+    lp = {n: float(ders[n][0.0]["Lp"]) for n in (h3, c46, art)}
+    mq = {n: float(ders[n][0.0]["Mq"]) for n in (h3, c46, art)}
+    L.append("### The paper's findings with the physically right blade")
+    L.append("")
+    L.append(f"- **Trim** (paper: the blade's elasticity changes the trim little): with the hinged elastic blade (3 modes) "
+             f"the sticks differ from the articulated rigid blade's by at most {big:.2f} % of travel over 0-70 m/s (the "
+             f"lateral stick, growing with speed: the elastic modes' cyclic flapping); the paper's clamped 46.39 rad/s blade "
+             f"differs by up to {big46:.2f} % (the longitudinal stick: its stiff hub trims the fuselage nose-down). The "
+             "paper's finding holds for the real blade; the differences it shows come from the hub stiffness, not from "
+             "elasticity.")
+    L.append(f"- **Hover damping**: Lp {lp[h3]:.2f} /s and Mq {mq[h3]:.2f} /s with the hinged blade, {lp[art]:.2f} and "
+             f"{mq[art]:.2f} with the articulated one, {lp[c46]:.2f} and {mq[c46]:.2f} with the paper's clamped blade: the "
+             "clamped blade's hub moments double the damping and multiply the cross-coupling (Lv, Mu) by five to ten.")
+    s46, sh3 = resp[c46], resp[h3]
+    L.append(f"- **Wind shear** (paper Fig. 9): the clamped 46.39 rad/s aircraft pitches {fmt(s46.get('shear_pitch_5s_deg'), 0)}° "
+             f"within 5 s (past 30° at {fmt(s46.get('shear_time_to_30deg_s'), 1)} s), the clamped 149.15 rad/s one as "
+             f"much; the hinged elastic aircraft {fmt(sh3.get('shear_pitch_5s_deg'), 1)}° at 5 s and "
+             f"{fmt(sh3.get('shear_pitch_20s_deg'), 1)}° at 20 s, as the articulated one. The paper's comparison of its two "
+             "clamped blades in this case compares two divergent aircraft; with the UH-60A's hinged blade the case is a "
+             "mild, bounded response, and one to three elastic modes change it by about 1° (modes 2-3 are at 2.9 and 5.3/rev, "
+             "far from the body modes).")
+    L.append("- **Collective step** (paper Figs. 7-8): the hinged blade climbs as the articulated one "
+             f"({fmt(sh3.get('step_climb_rate_10s_m_s'))} against {fmt(resp[art].get('step_climb_rate_10s_m_s'))} m/s at 10 s), "
+             f"the clamped blades pitch {fmt(s46.get('step_pitch_10s_deg'), 1)}° nose-down within 10 s (their positive Mw at speed).")
+    L.append("")
     body_txt = "\n".join(L)
     block = f"{BEGIN}\n{body_txt.rstrip()}\n{END}"
     text = open(DOC).read()

@@ -76,6 +76,7 @@ impl HeliElastic {
         let mut sim = Simulation::new(params.clone(), &aircraft, start_time)?;
         sim.set_inputs(self.values.inputs)?;
         cx.event(&format!("simulation built at t = {}", sim.time()));
+        cx.event(&sim.helicopter().blade_summary());
         self.sim = Some(sim);
         self.sim_key = Some(SimKey { params, aircraft_file: self.values.aircraft_file.clone(), start_time });
         self.outputs = None;

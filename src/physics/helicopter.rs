@@ -173,6 +173,8 @@ impl FinBlockage {
 pub struct Helicopter {
     /// Where the states are (the number of main-rotor flap modes).
     pub layout: Layout,
+    /// The elastic blade's root (docs/model.md §3; unused by the articulated rigid blade).
+    pub blade_root: BladeRoot,
     pub main: Rotor,
     pub tail: Rotor,
     pub airframe: Airframe,
@@ -395,6 +397,7 @@ impl Helicopter {
         let fb = &tr.fin_blockage;
         Ok(Helicopter {
             layout,
+            blade_root: blade_root(p, a),
             main,
             tail,
             airframe: Airframe::new(a),
@@ -415,6 +418,20 @@ impl Helicopter {
                 from_heading: p.initial_heading,
             },
         })
+    }
+
+    /// What the main rotor's blade is, for the logs (docs/model.md §3): its root, its modes'
+    /// rotating frequencies per rev and the EI scale `blade_frequency` implies (1: the blade's
+    /// own stiffness).
+    pub fn blade_summary(&self) -> String {
+        let m = &self.main.modes;
+        let per_rev: Vec<String> = m.iter().map(|x| format!("{:.3}", x.omega / self.main.omega)).collect();
+        let kind = if m[0].is_rigid() {
+            "articulated rigid blade".to_string()
+        } else {
+            format!("elastic blade {}, EI scale {:.4}", self.blade_root, m[0].ei_scale)
+        };
+        format!("main-rotor {kind}: {} flap mode(s) at {}/rev", m.len(), per_rev.join(", "))
     }
 
     /// The aircraft's centre of mass relative to the body origin (the rigid airframe's CG),

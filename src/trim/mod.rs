@@ -380,6 +380,7 @@ pub fn trim_from_with(
                         "the gradient descent trims one main-rotor flap mode, this model has {}; use Levenberg-Marquardt",
                         h.layout.modes
                     ),
+                    outside_travel: Vec::new(),
                 });
             };
             let it = gradient::solve(h, c, &mut u16, 1_000_000, &mut evals, &mut clock)?;
