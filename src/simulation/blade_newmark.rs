@@ -6,6 +6,10 @@ use crate::physics::blade::MAX_MODES;
 
 /// [`Newmark`] over the blade degrees of freedom of a model with 1 to [`MAX_MODES`] main-rotor
 /// flap modes (6, 9, 12 or 15).
+// one instance lives inside each Simulation, built once and never moved on the stepping path:
+// the variants' sizes (up to 17.7 kB for 15 degrees of freedom) cost nothing there, and boxing
+// them would put an indirection in every Newmark step
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub enum BladeNewmark {
     One(Newmark<6>),
