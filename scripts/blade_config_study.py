@@ -200,7 +200,7 @@ def main():
              "elasticity.")
     L.append(f"- **Hover damping**: Lp {lp[h3]:.2f} /s and Mq {mq[h3]:.2f} /s with the hinged blade, {lp[art]:.2f} and "
              f"{mq[art]:.2f} with the articulated one, {lp[c46]:.2f} and {mq[c46]:.2f} with the paper's clamped blade: the "
-             "clamped blade's hub moments double the damping and multiply the cross-coupling (Lv, Mu) by five to ten.")
+             "clamped blade's hub moments double the damping and multiply the cross-coupling by five (Lv) to twelve (Mu).")
     s46, sh3 = resp[c46], resp[h3]
     L.append(f"- **Wind shear** (paper Fig. 9): the clamped 46.39 rad/s aircraft pitches {fmt(s46.get('shear_pitch_5s_deg'), 0)}° "
              f"within 5 s (past 30° at {fmt(s46.get('shear_time_to_30deg_s'), 1)} s), the clamped 149.15 rad/s one as "
