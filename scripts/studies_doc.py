@@ -1,6 +1,7 @@
 """docs/results.md from the numbers of one run of scripts/studies.py (every figure below is read
 from that run's results; the fixed text says what the numbers mean)."""
 import os
+import re
 
 import numpy as np
 
@@ -417,5 +418,10 @@ def write_doc(p, total):
     for sec in (section_fixes, section_hover, section_derivatives, section_modes, section_sweep, section_freq,
                 section_methods, section_scenarios, section_physics):
         sec(w, p)
-    with open(os.path.join(S.DOCS, "results.md"), "w") as f:
-        f.write("\n".join(o))
+    # the sections other scripts generate (scripts/blade-modes-study, scripts/blade-config-study)
+    # are kept, after this one's
+    path = os.path.join(S.DOCS, "results.md")
+    old = open(path).read() if os.path.exists(path) else ""
+    kept = re.findall(r"<!-- generated: .*?<!-- end generated: [^>]*-->", old, re.S)
+    with open(path, "w") as f:
+        f.write("\n".join(o) + ("\n" + "\n\n".join(kept) + "\n" if kept else ""))

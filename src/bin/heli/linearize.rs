@@ -4,7 +4,7 @@
 use crate::options::{self, HasModel, Model, Opt, Parsed};
 use crate::trim::{speeds, trim_in_sweep, trim_row, TRIM_HEADER};
 use helielastic::linearize::{
-    derivative_names, linearize, modes, quasi_static_derivatives, step_study, INPUT_NAMES, STATE_NAMES, STEP_FACTOR,
+    derivative_names, linearize, modes, quasi_static_derivatives, step_study, INPUT_NAMES, STEP_FACTOR,
 };
 use helielastic::physics::helicopter::Helicopter;
 use helielastic::trim::{Trim, TrimCondition, TrimMethod, TrimOptions};
@@ -41,6 +41,8 @@ fn opts() -> Vec<Opt<Settings>> {
         Opt::switch("--knots", "read --speed in knots (1 kt = 1852/3600 m/s)", |s: &mut Settings| s.knots = true),
         options::blade_frequency(options::blade_frequency_help()),
         options::rigid(),
+        options::root(),
+        options::modes(),
         options::nr(),
         options::nw(),
         options::mass(),
@@ -112,9 +114,10 @@ fn write_file(path: &Path, text: &str) -> Result<(), String> {
 }
 
 /// A matrix as CSV: a header of `state` and the column names, one row per state.
-fn matrix_csv(m: &nalgebra::DMatrix<f64>, columns: &[&str]) -> String {
+fn matrix_csv<S: AsRef<str>>(m: &nalgebra::DMatrix<f64>, columns: &[S]) -> String {
+    let columns: Vec<&str> = columns.iter().map(|c| c.as_ref()).collect();
     let mut s = format!("state,{}\n", columns.join(","));
-    for (i, name) in STATE_NAMES.iter().enumerate() {
+    for (i, name) in helielastic::linearize::state_names(m.nrows()).iter().enumerate() {
         s += name;
         for j in 0..m.ncols() {
             s += &format!(",{:.9e}", m[(i, j)]);
@@ -170,7 +173,10 @@ pub fn run(args: &[String]) -> Result<(), String> {
         trim_csv += &format!("{}\n", trim_row(&heli, v, &t));
         let lin = linearize(&heli, &t, STEP_FACTOR);
         let name = label(v / unit);
-        write_file(&dir.join(format!("A_{name}.csv")), &matrix_csv(&lin.a, &STATE_NAMES))?;
+        write_file(
+            &dir.join(format!("A_{name}.csv")),
+            &matrix_csv(&lin.a, &helielastic::linearize::state_names(lin.a.nrows())),
+        )?;
         write_file(&dir.join(format!("B_{name}.csv")), &matrix_csv(&lin.b, &INPUT_NAMES))?;
         for m in modes(&lin.a) {
             modes_csv += &format!(
