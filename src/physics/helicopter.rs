@@ -853,7 +853,7 @@ mod tests {
         x[ix::FLAP_D..ix::FLAP_D + 6].copy_from_slice(&[0.3, -0.2, 0.1, 0.5, 0.2, -0.1]);
         let (s, wind) = (Sticks::centred(), Vector3::new(1.0, -2.0, 0.5));
         let e = h.eval(0.0, &x, &s, &wind);
-        let q = Helicopter::blade_loads(&e);
+        let q = h.blade_loads(&e);
         assert_eq!(q, h.blade_loads_at(&x, &s, &wind, false));
         let (m, c, k) = h.blade_matrices();
         for i in 0..N_BLADE {

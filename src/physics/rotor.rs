@@ -1045,7 +1045,7 @@ mod tests {
                 for base in [&heli.main, &heli.tail] {
                     let rotor = Rotor { damping_ratio: zeta, ..base.clone() };
                     let l = rotor.loads(&kin, &pitch, &q, &qd, &lam);
-                    let (m, c, k) = rotor.mbc_matrices();
+                    let (m, c, k) = rotor.mbc_matrices(0);
                     for i in 0..3 {
                         let terms: Vec<f64> = (0..3)
                             .flat_map(|j| [m[3 * i + j] * l.q_acc[j], c[3 * i + j] * qd[j], k[3 * i + j] * q[j]])
