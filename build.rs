@@ -23,10 +23,12 @@ fn main() {
     println!("cargo:rerun-if-changed=src/vocabulary/variables.rs");
     println!("cargo:rerun-if-changed=src/vocabulary/units.rs");
     common::rerun_if_changed("");
+    let date = common::generation_date("");
     let (guid, xml) = common::model_description(
         "HeliElastic",
         "Helicopter flight dynamics (UH-60A) with elastic main-rotor blades",
         "helielastic build.rs (serde + quick-xml)",
+        date.as_deref(),
         variables::VARIABLES,
     );
     let out = std::path::PathBuf::from(std::env::var("OUT_DIR").expect("OUT_DIR"));

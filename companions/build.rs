@@ -20,13 +20,14 @@ fn main() {
     }
     common::rerun_if_changed("../");
     let out = std::path::PathBuf::from(std::env::var("OUT_DIR").expect("OUT_DIR"));
+    let date = common::generation_date("..");
     for m in table::COMPANIONS {
         // the library finds a variable's value at the index of its value reference
         for (i, v) in m.variables.iter().enumerate() {
             assert!(v.vr as usize == i && v.id == v.vr, "{}.{}: value reference and id must be {i}", m.id, v.name);
         }
-        let (guid, xml) =
-            common::model_description(m.id, m.description, "heli-companions build.rs (serde + quick-xml)", m.variables);
+        let tool = "heli-companions build.rs (serde + quick-xml)";
+        let (guid, xml) = common::model_description(m.id, m.description, tool, date.as_deref(), m.variables);
         std::fs::write(out.join(format!("{}.xml", m.id)), xml).expect("writing the modelDescription");
         println!("cargo:rustc-env=GUID_{}={guid}", m.id);
     }

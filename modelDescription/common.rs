@@ -10,13 +10,14 @@
 //!
 //! GUID: the XML is first serialized with an empty `guid` attribute; the 128-bit FNV-1a hash of
 //! that text is formatted as `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}` and the XML serialized
-//! again with it. Any change of the table (or of the crate version, which is in the XML) changes
-//! the GUID; an unchanged table gives the same GUID on every machine.
+//! again with it (the generation date left out of the hash). Any change of the table (or of the
+//! crate version, which is in the XML) changes the GUID; an unchanged table gives the same GUID on
+//! every machine and at every commit.
 
 #![allow(dead_code)]
 
 use crate::categories::LOG_CATEGORIES;
-use crate::scalar_variable::{Causality, Initial, Start, Type, Variability, Variable, UNITS};
+use crate::scalar_variable::{Causality, Initial, Start, Type, Variability, Variable, DISPLAY_UNITS, UNITS};
 use crate::schema::*;
 use serde::Serialize;
 use std::collections::HashSet;
@@ -73,7 +74,81 @@ pub fn check_table<I>(model: &str, table: &[Variable<I>]) {
         if matches!(v.ty, Type::Boolean | Type::String) {
             assert!(v.min.is_none() && v.max.is_none(), "{at}: a range on a non-numeric variable");
         }
+        if let Some(d) = v.display_unit {
+            assert!(v.ty == Type::Real, "{at}: a display unit on a non-Real variable");
+            assert!(
+                DISPLAY_UNITS.iter().any(|u| u.name == d && u.unit == v.unit),
+                "{at}: display unit {d:?} is not one of the unit {:?} (scalar_variable.rs DISPLAY_UNITS)",
+                v.unit
+            );
+        }
+        if let Some(deps) = v.depends_on {
+            assert!(v.causality == Causality::Output, "{at}: only outputs declare dependencies");
+            for d in deps {
+                let ok = table.iter().any(|k| k.name == *d && k.causality == Causality::Input);
+                assert!(ok, "{at}: depends on {d:?}, which is not an input of the table");
+            }
+        }
     }
+}
+
+/// The generation date of the description (FMI 2.0 `generationDateAndTime`, xs:dateTime in
+/// UTC): `SOURCE_DATE_EPOCH` when set (reproducible builds), else the commit time of the
+/// source's git HEAD; `None` when neither is known. Never the build's wall clock, so that the
+/// same source gives the same modelDescription.xml.
+pub fn generation_date(root: &str) -> Option<String> {
+    println!("cargo:rerun-if-env-changed=SOURCE_DATE_EPOCH");
+    let epoch: i64 = match std::env::var("SOURCE_DATE_EPOCH") {
+        Ok(v) => v.trim().parse().ok()?,
+        Err(_) => {
+            let dir = if root.is_empty() { "." } else { root };
+            let git = |args: &[&str]| -> Option<String> {
+                let o = std::process::Command::new("git").arg("-C").arg(dir).args(args).output().ok()?;
+                o.status.success().then(|| String::from_utf8_lossy(&o.stdout).trim().to_string())
+            };
+            // rerun when HEAD moves (a commit, a checkout)
+            for path in ["HEAD", "logs/HEAD"] {
+                if let Some(p) = git(&["rev-parse", "--path-format=absolute", "--git-path", path]) {
+                    println!("cargo:rerun-if-changed={p}");
+                }
+            }
+            git(&["log", "-1", "--format=%ct", "HEAD"])?.parse().ok()?
+        }
+    };
+    Some(utc_date_time(epoch))
+}
+
+/// `YYYY-MM-DDThh:mm:ssZ` of a Unix time (proleptic Gregorian calendar, H. Hinnant's
+/// days-from-civil inverse).
+fn utc_date_time(epoch: i64) -> String {
+    let (days, secs) = (epoch.div_euclid(86_400), epoch.rem_euclid(86_400));
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + if m <= 2 { 1 } else { 0 };
+    format!("{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z", secs / 3600, secs / 60 % 60, secs % 60)
+}
+
+/// Who wrote the model and under which terms (FMI 2.0 `author`, `copyright`, `license`): the
+/// `authors` and `license` of the crate being built; the copyright year is that of the
+/// generation date.
+struct Provenance {
+    author: String,
+    copyright: String,
+    license: String,
+}
+
+fn provenance(date: Option<&str>) -> Provenance {
+    let author = std::env::var("CARGO_PKG_AUTHORS").unwrap_or_default().replace(':', ", ");
+    let year = date.map(|d| d[..4].to_string()).unwrap_or_default();
+    let license = std::env::var("CARGO_PKG_LICENSE").unwrap_or_default();
+    let copyright = format!("Copyright (c) {year} {author}").replace("  ", " ");
+    Provenance { author, copyright, license }
 }
 
 /// The shortest text that round-trips ("46.39", "1e-6").
@@ -106,7 +181,13 @@ fn scalar_variable<I>(v: &Variable<I>) -> ScalarVariable {
     };
     let int = |x: Option<f64>| x.map(|x| (x as i64).to_string());
     let value = match v.ty {
-        Type::Real => TypeElement::Real { unit: v.unit.to_string(), start, min: v.min.map(num), max: v.max.map(num) },
+        Type::Real => TypeElement::Real {
+            unit: v.unit.to_string(),
+            display_unit: v.display_unit.map(str::to_string),
+            start,
+            min: v.min.map(num),
+            max: v.max.map(num),
+        },
         Type::Integer => TypeElement::Integer { start, min: int(v.min), max: int(v.max) },
         Type::Boolean => TypeElement::Boolean { start },
         Type::String => TypeElement::String { start },
@@ -162,30 +243,73 @@ fn description<I>(
     guid: &str,
     description: &str,
     generation_tool: &str,
+    date: Option<&str>,
     table: &[Variable<I>],
 ) -> FmiModelDescription {
+    let meta = provenance(date);
     // the units the variables name, in the order of UNITS
     let units = UNITS
         .iter()
         .filter(|u| table.iter().any(|v| v.unit == u.name))
-        .map(|u| Unit { name: u.name.to_string(), base_unit: base_unit(u.kg, u.m, u.s, u.rad, u.factor) })
+        .map(|u| Unit {
+            name: u.name.to_string(),
+            base_unit: base_unit(u.kg, u.m, u.s, u.rad, u.factor),
+            // the display units of this unit that a variable uses, in the order of DISPLAY_UNITS
+            display_units: DISPLAY_UNITS
+                .iter()
+                .filter(|d| d.unit == u.name && table.iter().any(|v| v.display_unit == Some(d.name)))
+                .map(|d| DisplayUnit { name: d.name.to_string(), factor: num(d.factor) })
+                .collect(),
+        })
         .collect();
     // ModelStructure (§2.2.8): every output is listed in <Outputs>; <InitialUnknowns> holds the
     // outputs with initial="calculated" (there are no calculated parameters or states in CS).
     // An index is 1-based into <ModelVariables>; without `dependencies` an unknown may depend on
     // every known.
-    let indices = |keep: fn(&Variable<I>) -> bool| -> Unknowns {
-        let unknowns = table.iter().enumerate().filter(|(_, v)| keep(v)).map(|(i, _)| Unknown { index: i + 1 });
-        Unknowns { unknowns: unknowns.collect() }
+    // `dependencies` (§2.2.8): an output declaring its direct inputs lists them (empty: a state,
+    // no feedthrough); as an initial unknown it depends on those inputs and on the parameters
+    // (the knowns of initialization: inputs and initial="exact" variables).
+    let index_of = |name: &str| table.iter().position(|k| k.name == name).map(|i| i + 1);
+    let list = |mut ix: Vec<usize>| {
+        ix.sort_unstable();
+        ix.dedup();
+        ix.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(" ")
     };
+    let direct = |v: &Variable<I>| -> Option<Vec<usize>> {
+        v.depends_on.map(|deps| deps.iter().filter_map(|d| index_of(d)).collect())
+    };
+    let parameters: Vec<usize> = table
+        .iter()
+        .enumerate()
+        .filter(|(_, k)| k.causality == Causality::Parameter && k.initial == Some(Initial::Exact))
+        .map(|(i, _)| i + 1)
+        .collect();
+    let outputs = table
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(i, v)| Unknown { index: i + 1, dependencies: direct(v).map(list) })
+        .collect();
+    let initial_unknowns = table
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output && v.initial == Some(Initial::Calculated))
+        .map(|(i, v)| Unknown {
+            index: i + 1,
+            dependencies: direct(v).map(|d| list(d.into_iter().chain(parameters.iter().copied()).collect())),
+        })
+        .collect();
     FmiModelDescription {
         fmi_version: "2.0".into(),
         model_name: model_name.into(),
         guid: guid.into(),
         description: description.into(),
+        author: meta.author,
         version: std::env::var("CARGO_PKG_VERSION").unwrap_or_default(),
-        license: std::env::var("CARGO_PKG_LICENSE").unwrap_or_default(),
+        copyright: meta.copyright,
+        license: meta.license,
         generation_tool: generation_tool.into(),
+        generation_date_and_time: date.map(str::to_string),
         variable_naming_convention: "flat".into(),
         number_of_event_indicators: 0,
         co_simulation: co_simulation(model_name),
@@ -204,8 +328,8 @@ fn description<I>(
         },
         model_variables: ModelVariables { variables: table.iter().map(scalar_variable).collect() },
         model_structure: ModelStructure {
-            outputs: indices(|v| v.causality == Causality::Output),
-            initial_unknowns: indices(|v| v.causality == Causality::Output && v.initial == Some(Initial::Calculated)),
+            outputs: Unknowns { unknowns: outputs },
+            initial_unknowns: Unknowns { unknowns: initial_unknowns },
         },
     }
 }
@@ -230,17 +354,20 @@ fn guid_of(hash: u128) -> String {
     format!("{{{}-{}-{}-{}-{}}}", &h[0..8], &h[8..12], &h[12..16], &h[16..20], &h[20..32])
 }
 
-/// `(guid, xml)`: the checked `table` of the FMU `model_name` as its modelDescription.xml.
+/// `(guid, xml)`: the checked `table` of the FMU `model_name` as its modelDescription.xml,
+/// generated on `date` ([`generation_date`]). The GUID hashes the XML without the GUID and
+/// without the date: it changes with the model, not with the commit.
 pub fn model_description<I>(
     model_name: &str,
     text: &str,
     generation_tool: &str,
+    date: Option<&str>,
     table: &[Variable<I>],
 ) -> (String, String) {
     check_table(model_name, table);
-    let build = |guid: &str| description(model_name, guid, text, generation_tool, table);
-    let guid = guid_of(fnv1a_128(to_xml(&build("")).as_bytes()));
-    let xml = to_xml(&build(&guid));
+    let undated = to_xml(&description(model_name, "", text, generation_tool, None, table));
+    let guid = guid_of(fnv1a_128(undated.as_bytes()));
+    let xml = to_xml(&description(model_name, &guid, text, generation_tool, date, table));
     (guid, xml)
 }
 

@@ -20,12 +20,18 @@ pub struct FmiModelDescription {
     pub guid: String,
     #[serde(rename = "@description")]
     pub description: String,
+    #[serde(rename = "@author")]
+    pub author: String,
     #[serde(rename = "@version")]
     pub version: String,
+    #[serde(rename = "@copyright")]
+    pub copyright: String,
     #[serde(rename = "@license")]
     pub license: String,
     #[serde(rename = "@generationTool")]
     pub generation_tool: String,
+    #[serde(rename = "@generationDateAndTime", skip_serializing_if = "Option::is_none")]
+    pub generation_date_and_time: Option<String>,
     #[serde(rename = "@variableNamingConvention")]
     pub variable_naming_convention: String,
     #[serde(rename = "@numberOfEventIndicators")]
@@ -85,6 +91,17 @@ pub struct Unit {
     pub name: String,
     #[serde(rename = "BaseUnit", skip_serializing_if = "Option::is_none")]
     pub base_unit: Option<BaseUnit>,
+    #[serde(rename = "DisplayUnit", skip_serializing_if = "Vec::is_empty")]
+    pub display_units: Vec<DisplayUnit>,
+}
+
+/// `<DisplayUnit>` (§2.2.2): shown value = factor × value + offset.
+#[derive(Debug, Serialize)]
+pub struct DisplayUnit {
+    #[serde(rename = "@name")]
+    pub name: String,
+    #[serde(rename = "@factor")]
+    pub factor: String,
 }
 
 /// `<BaseUnit>`: exponents of the SI base units (zero ones left out) and a factor.
@@ -163,6 +180,8 @@ pub enum TypeElement {
     Real {
         #[serde(rename = "@unit")]
         unit: String,
+        #[serde(rename = "@displayUnit", skip_serializing_if = "Option::is_none")]
+        display_unit: Option<String>,
         #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
         start: Option<String>,
         #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
@@ -209,4 +228,7 @@ pub struct Unknowns {
 pub struct Unknown {
     #[serde(rename = "@index")]
     pub index: usize,
+    /// Space-separated 1-based indices of the knowns it depends on; `Some("")`: none.
+    #[serde(rename = "@dependencies", skip_serializing_if = "Option::is_none")]
+    pub dependencies: Option<String>,
 }

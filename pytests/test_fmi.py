@@ -118,13 +118,16 @@ def last_message(heli):
     return heli.messages[-1]
 
 
-TRUNCATED = "fmi2DeSerializeFMUstate: serialized FMU state truncated while reading {} at byte "
+SHORT = "fmi2DeSerializeFMUstate: serialized FMU state of {} bytes is too short to be one"
+CORRUPTED = "fmi2DeSerializeFMUstate: serialized FMU state is corrupted: its CRC-32 is "
 
 
 @pytest.mark.parametrize("corrupt,why", [
-    (lambda blob: blob[:0], TRUNCATED.format("the magic number") + "0"),
-    (lambda blob: blob[:20], TRUNCATED.format("the GUID") + "20"),
-    (lambda blob: blob[:-8], TRUNCATED.format("the simulation") + "{}"),
+    (lambda blob: blob[:0], SHORT.format(0)),
+    (lambda blob: blob[:20], SHORT.format(20)),
+    # truncated or changed: the checksum over the whole byte string (state.rs) refuses it
+    (lambda blob: blob[:-8], CORRUPTED + "..."),
+    (lambda blob: blob[:100] + bytes([blob[100] ^ 4]) + blob[101:], CORRUPTED + "..."),
     (lambda blob: b"not a serialized state" + blob[22:],
      "fmi2DeSerializeFMUstate: not a serialized HeliElastic FMU state (bad magic number)"),
 ])
@@ -138,8 +141,8 @@ def test_corrupt_serialized_state_is_refused(make_heli, corrupt, why):
     assert e.value.status == fmi2Error
     status, category, text = last_message(heli)
     assert (status, category) == (fmi2Error, "logStatusError"), heli.messages[-1]
-    if why.endswith("{}"):  # the simulation's bytes end 8 bytes early: the offset where they start
-        assert text.startswith(why[:-2]) and text[len(why) - 2:].isdigit(), text
+    if why.endswith("..."):
+        assert text.startswith(why[:-3]) and "(a changed, missing or added byte)" in text, text
     else:
         assert text == why
 

@@ -23,6 +23,7 @@ PARAMETERS = {
     "integrator": ("Integer", 0),
     "aircraft_file": ("String", "uh60a.json"),
     "newmark_max_step": ("Real", None),
+    "ground_altitude": ("Real", 0.0),
 }
 
 

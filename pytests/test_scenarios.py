@@ -63,6 +63,13 @@ def test_scenario_through_the_fmu_equals_the_cli(make_heli, cli_runs, scenario, 
     _, fmu = run_fixed_steps(heli, 0.01, n, inputs, names=SIGNALS)
     cli = read_csv(cli_runs[scenario] / f"{case}.csv")
     assert cli.shape == fmu.shape
+    # the FMU reports phi and psi wrapped to (-pi, pi] (their descriptions), the CLI's CSV the
+    # continuous angles of the state (for plots): the CLI's, wrapped the same way
+    for name in ("phi", "psi"):
+        k = SIGNALS.index(name)
+        wrapped = cli[:, k] - 2 * np.pi * np.ceil((cli[:, k] - np.pi) / (2 * np.pi))
+        assert np.all(np.abs(fmu[:, k] - wrapped) < 1e-8 * 2 * np.pi + 1e-9), name
+        cli[:, k] = fmu[:, k]
     scale = np.maximum(np.max(np.abs(cli), axis=0) - np.min(cli, axis=0), 1e-6)
     err = np.abs(fmu - cli) / scale
     worst = np.unravel_index(np.argmax(err), err.shape)

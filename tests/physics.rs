@@ -572,11 +572,13 @@ fn blade_frequency_below_the_floor_is_refused_naming_it() {
     // limit, blade.rs): 29 rad/s passes the parameter range (≥ 28) but not the floor.
     let p = Parameters { rotor_speed: 30.0, blade_frequency: 29.0, ..Parameters::default() };
     match Helicopter::new(&p, &aircraft()) {
-        Err(e @ helielastic::vocabulary::ModelError::ParameterOutOfRange { name: "blade_frequency", min, .. }) => {
-            assert!(min > 30.0 && min < 33.0, "floor {min}");
+        Err(e @ helielastic::vocabulary::ModelError::Combination(_)) => {
+            // the refusal names both parameters and the combined rule (the floor at this speed)
             let msg = e.to_string();
             eprintln!("{msg}");
-            assert!(msg.contains("blade_frequency") && msg.contains(&format!("{min}")), "{msg}");
+            assert!(msg.contains("`blade_frequency` = 29 rad/s") && msg.contains("`rotor_speed` = 30 rad/s"), "{msg}");
+            let min: f64 = msg.split("at least ").nth(1).and_then(|r| r.split(' ').next()).unwrap().parse().unwrap();
+            assert!(min > 30.0 && min < 33.0, "floor {min}");
         }
         other => panic!("expected the floor error, got {other:?}"),
     }

@@ -127,14 +127,20 @@ impl Model for Companions {
         self.start(cx.time);
     }
 
-    fn snapshot(&self) {}
+    fn snapshot(&self) -> Result<(), Failure> {
+        Ok(())
+    }
 
     fn restore(&mut self, items: Vec<(u32, Value)>, _: &(), cx: &Context) -> Result<(), Failure> {
         let mut values: Vec<f64> = self.table().iter().map(|v| v.start.real()).collect();
         for (id, value) in items {
             let v = &self.table()[id as usize];
             match (v.causality, value) {
-                (Causality::Parameter | Causality::Input, Value::Real(x)) => values[id as usize] = x,
+                (Causality::Parameter | Causality::Input, Value::Real(x)) => {
+                    // a deserialized state may have been forged: its values obey their rules
+                    ModelError::check(v, x)?;
+                    values[id as usize] = x
+                }
                 (_, value) => {
                     return Err(ModelError::WrongType { name: v.name, ty: "a Real", given: value.ty().name() }.into())
                 }

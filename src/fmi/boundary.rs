@@ -108,11 +108,19 @@ unsafe fn fmu_state<'a, M: Model>(p: fmi2FMUstate, name: &str) -> Result<&'a mut
 ///
 /// # Safety
 /// `slot` NULL or writable; `*slot` NULL or one of our states.
-unsafe fn store_state<M: Model>(slot: *mut fmi2FMUstate, name: &str, st: FmuState<M>) -> Result<(), Failure> {
+unsafe fn store_state<M: Model>(
+    inst: &mut Instance<M>,
+    slot: *mut fmi2FMUstate,
+    name: &str,
+    st: FmuState<M>,
+) -> Result<(), Failure> {
     // SAFETY: the caller's contract.
     let slot = unsafe { out(slot, name)? };
     if slot.is_null() {
-        *slot = Box::into_raw(Box::new(st)) as fmi2FMUstate;
+        let p = Box::into_raw(Box::new(st));
+        // the instance frees it at fmi2FreeInstance if the importer does not
+        inst.states.insert(p as usize);
+        *slot = p as fmi2FMUstate;
     } else {
         // SAFETY: the caller's contract.
         *unsafe { fmu_state::<M>(*slot, &format!("*{name}"))? } = st;
@@ -236,6 +244,16 @@ pub unsafe fn fmi2FreeInstance<M: Model>(c: fmi2Component) {
     let Some(inst) = (unsafe { instance::<M>(c, "fmi2FreeInstance") }) else { return };
     // SAFETY: a live instance; the tag is cleared so that a second free is refused.
     unsafe { std::ptr::write_volatile(&mut inst.tag, 0) };
+    // the FMU states the importer did not free (FMI 2.0 §2.1.8: they belong to the instance)
+    for p in std::mem::take(&mut inst.states) {
+        let st = p as *mut FmuState<M>;
+        // SAFETY: a Box of store_state not freed by fmi2FreeFMUstate (which removes it from the
+        // set); its tag is cleared so that a later use of the dangling pointer is refused when
+        // the memory still holds it.
+        unsafe { std::ptr::write_volatile(&mut (*st).tag, 0) };
+        let b = unsafe { Box::from_raw(st) };
+        let _ = catch_unwind(AssertUnwindSafe(move || drop(b)));
+    }
     // SAFETY: the Box made by fmi2Instantiate.
     let b = unsafe { Box::from_raw(c as *mut Instance<M>) };
     let _ = catch_unwind(AssertUnwindSafe(move || drop(b)));
@@ -404,7 +422,8 @@ pub unsafe fn fmi2GetFMUstate<M: Model>(c: fmi2Component, FMUstate: *mut fmi2FMU
     unsafe {
         with_instance::<M>(c, "fmi2GetFMUstate", |inst| {
             out(FMUstate, "FMUstate")?;
-            store_state(FMUstate, "FMUstate", inst.get_state()?)?;
+            let st = inst.get_state()?;
+            store_state(inst, FMUstate, "FMUstate", st)?;
             Ok(fmi2OK)
         })
     }
@@ -425,8 +444,16 @@ pub unsafe fn fmi2FreeFMUstate<M: Model>(c: fmi2Component, FMUstate: *mut fmi2FM
                 return Ok(fmi2OK);
             }
             let st = fmu_state::<M>(*slot, "*FMUstate")?;
+            let p = st as *mut FmuState<M>;
+            if !inst.states.remove(&(p as usize)) {
+                return Err(Failure::Error(
+                    "*FMUstate was made by another instance: free it with that instance (which frees it at \
+                     fmi2FreeInstance otherwise)"
+                        .into(),
+                ));
+            }
             st.tag = 0;
-            drop(Box::from_raw(st as *mut FmuState<M>));
+            drop(Box::from_raw(p));
             *slot = std::ptr::null_mut();
             Ok(fmi2OK)
         })
@@ -482,7 +509,7 @@ pub unsafe fn fmi2DeSerializeFMUstate<M: Model>(
         with_instance::<M>(c, "fmi2DeSerializeFMUstate", |inst| {
             out(FMUstate, "FMUstate")?;
             let st = inst.deserialize(slice_in(serializedState as *const u8, size, "serializedState")?)?;
-            store_state(FMUstate, "FMUstate", st)?;
+            store_state(inst, FMUstate, "FMUstate", st)?;
             Ok(fmi2OK)
         })
     }

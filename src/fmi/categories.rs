@@ -22,7 +22,7 @@ pub enum Category {
 /// `<LogCategories>`.
 pub const LOG_CATEGORIES: [(&CStr, &str); 6] = [
     (c"logEvents", "state-machine transitions (initialization, termination, reset)"),
-    (c"logStatusWarning", "calls that return fmi2Warning"),
+    (c"logStatusWarning", "calls that return fmi2Warning (for example an input saturated at a stop); always logged"),
     (c"logStatusDiscard", "calls that return fmi2Discard (for example a failed fmi2DoStep); always logged"),
     (c"logStatusError", "calls that return fmi2Error; always logged"),
     (c"logStatusFatal", "calls that return fmi2Fatal; always logged"),

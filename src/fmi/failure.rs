@@ -9,6 +9,9 @@ use crate::vocabulary::ModelError;
 pub enum Failure {
     /// fmi2Discard (§2.1.3): the step was not done, the instance is usable.
     Discard(String),
+    /// fmi2Discard of a step that ended early, at the time given (§4.2.3
+    /// fmi2LastSuccessfulTime): the model is at that time (for example at a ground contact).
+    DiscardAt(f64, String),
     /// fmi2Error (§2.1.3): the call was refused and changed nothing.
     Error(String),
 }
@@ -16,14 +19,14 @@ pub enum Failure {
 impl Failure {
     pub fn message(&self) -> &str {
         match self {
-            Failure::Discard(m) | Failure::Error(m) => m,
+            Failure::Discard(m) | Failure::DiscardAt(_, m) | Failure::Error(m) => m,
         }
     }
 
     /// The status the call returns.
     pub fn status(&self) -> fmi2Status {
         match self {
-            Failure::Discard(_) => fmi2Discard,
+            Failure::Discard(_) | Failure::DiscardAt(..) => fmi2Discard,
             Failure::Error(_) => fmi2Error,
         }
     }

@@ -18,6 +18,8 @@ use super::model::{Context, Experiment, Model};
 use super::state::FmuState;
 use super::types::*;
 use super::values::{self, Causality, Type, Value, Variable};
+use std::cell::Cell;
+use std::collections::HashSet;
 use std::ffi::CString;
 use std::path::PathBuf;
 
@@ -28,6 +30,15 @@ pub const TEST_PANIC_VR: u32 = 0x7FFF_FF00;
 
 fn refuse<T>(message: String) -> Result<T, Failure> {
     Err(Failure::Error(message))
+}
+
+/// The status of a model call that succeeded: fmi2Warning when it logged a warning.
+fn status_of(cx: &Context) -> fmi2Status {
+    if cx.warned.get() {
+        fmi2Warning
+    } else {
+        fmi2OK
+    }
 }
 
 /// One FMU instance.
@@ -48,6 +59,9 @@ pub struct Instance<M: Model> {
     time: f64,
     /// The strings handed out by the last fmi2GetString (valid until the next one).
     strings: Vec<CString>,
+    /// The addresses of the FMU states this instance handed out and the importer has not freed
+    /// (fmi2GetFMUstate, fmi2DeSerializeFMUstate): `boundary.rs` frees them with the instance.
+    pub states: HashSet<usize>,
     model: M,
 }
 
@@ -72,6 +86,7 @@ impl<M: Model> Instance<M> {
             experiment: Experiment::default(),
             time: 0.0,
             strings: Vec::new(),
+            states: HashSet::new(),
             model: M::instantiate(index, resources),
         }
     }
@@ -87,7 +102,13 @@ impl<M: Model> Instance<M> {
 
     /// The model and the context of a call to it (split borrows of the instance).
     fn model(&mut self) -> (&mut M, Context<'_>) {
-        let cx = Context { state: self.state, time: self.time, experiment: &self.experiment, log: &self.log };
+        let cx = Context {
+            state: self.state,
+            time: self.time,
+            experiment: &self.experiment,
+            log: &self.log,
+            warned: Cell::new(false),
+        };
         (&mut self.model, cx)
     }
 
@@ -156,9 +177,10 @@ impl<M: Model> Instance<M> {
         self.state.require(&[S::InitializationMode])?;
         let (model, cx) = self.model();
         model.initialize(&cx)?;
+        let status = status_of(&cx);
         self.state = S::StepComplete;
         self.event(&format!("initialization done, t = {}", self.time));
-        Ok(fmi2OK)
+        Ok(status)
     }
 
     /// fmi2Terminate.
@@ -207,6 +229,12 @@ impl<M: Model> Instance<M> {
             return refuse(format!("currentCommunicationPoint = {t} is not the time of the FMU, {now}"));
         }
         let t_end = t + h;
+        if !(t_end > t) {
+            return refuse(format!(
+                "communicationStepSize = {h} does not advance currentCommunicationPoint = {t}: t + h = t in \
+                 floating point (the time cannot move at this magnitude)"
+            ));
+        }
         if let Some(stop) = self.experiment.stop_time {
             if t_end > stop + 1e-9 * stop.abs().max(1.0) {
                 return refuse(format!(
@@ -219,14 +247,22 @@ impl<M: Model> Instance<M> {
             panic!("test panic injected through value reference {TEST_PANIC_VR:#x} ({}=1)", M::TEST_PANIC_ENV);
         }
         let (model, cx) = self.model();
-        match model.do_step(t, h, &cx) {
+        let result = model.do_step(t, h, &cx);
+        let status = status_of(&cx);
+        match result {
             Ok(()) => {
                 self.time = t_end;
-                Ok(fmi2OK)
+                Ok(status)
             }
             Err(f @ Failure::Discard(_)) => {
                 self.state = S::StepFailed;
                 Err(f)
+            }
+            Err(Failure::DiscardAt(at, message)) => {
+                // the model stopped inside the step: it is at `at` (t < at <= t + h)
+                self.time = at.clamp(t, t_end);
+                self.state = S::StepFailed;
+                Err(Failure::DiscardAt(at, message))
             }
             Err(f) => Err(f),
         }
@@ -318,9 +354,11 @@ impl<M: Model> Instance<M> {
             values::check_settable(v, self.state)?;
             checked.push((v.id, value));
         }
+        let mut status = fmi2OK;
         if !checked.is_empty() {
             let (model, cx) = self.model();
             model.set(checked, &cx)?;
+            status = status_of(&cx);
         }
         match hook {
             Some(Value::Integer(0)) => self.panic_armed = false,
@@ -329,7 +367,7 @@ impl<M: Model> Instance<M> {
             Some(other) => return refuse(format!("test hook value {other:?} is not 0, 1 or 2")),
             None => {}
         }
-        Ok(fmi2OK)
+        Ok(status)
     }
 
     pub fn set_real(&mut self, vrs: &[u32], vals: &[f64]) -> Outcome {
@@ -371,7 +409,7 @@ impl<M: Model> Instance<M> {
             experiment: self.experiment,
             time: self.time,
             values,
-            snapshot: self.model.snapshot(),
+            snapshot: self.model.snapshot()?,
         })
     }
 
@@ -386,7 +424,13 @@ impl<M: Model> Instance<M> {
                 self.model_id().0
             ));
         }
-        let cx = Context { state: st.machine, time: st.time, experiment: &st.experiment, log: &self.log };
+        let cx = Context {
+            state: st.machine,
+            time: st.time,
+            experiment: &st.experiment,
+            log: &self.log,
+            warned: Cell::new(false),
+        };
         self.model.restore(st.values.clone(), &st.snapshot, &cx)?;
         self.state = st.machine;
         self.experiment = st.experiment;
@@ -404,6 +448,16 @@ impl<M: Model> Instance<M> {
     /// fmi2DeSerializeFMUstate: a state of this instance's model from `bytes`.
     pub fn deserialize(&self, bytes: &[u8]) -> Result<FmuState<M>, Failure> {
         self.require_state_functions()?;
-        FmuState::from_bytes(bytes, self.index, self.model_id().1, self.table()).map_err(Failure::Error)
+        let st: FmuState<M> =
+            FmuState::from_bytes(bytes, self.index, self.model_id().1, self.table()).map_err(Failure::Error)?;
+        let cx = Context {
+            state: st.machine,
+            time: st.time,
+            experiment: &st.experiment,
+            log: &self.log,
+            warned: Cell::new(false),
+        };
+        M::check_state(&st.values, &st.snapshot, &cx)?;
+        Ok(st)
     }
 }

@@ -1,6 +1,8 @@
 //! Logging through the importer's callback (FMI 2.0 §2.1.5): which categories are passed on,
 //! and the text of a message. Error, fatal and discard messages always reach the logger; the
 //! other categories only when enabled (fmi2SetDebugLogging, or loggingOn at fmi2Instantiate).
+//! Warnings (calls that return fmi2Warning) reach it always too: they report a value the model
+//! changed (a saturated input), which must never pass silently.
 
 use super::categories::Category;
 use super::failure::Failure;
@@ -22,7 +24,8 @@ impl Logger {
 
     /// Is `category` passed to the logger?
     pub fn logs(&self, category: Category) -> bool {
-        matches!(category, Category::Error | Category::Fatal | Category::Discard) || self.enabled[category as usize]
+        matches!(category, Category::Error | Category::Fatal | Category::Discard | Category::Warning)
+            || self.enabled[category as usize]
     }
 
     /// Sends `message` under `category` when that category is passed on.

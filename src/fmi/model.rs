@@ -6,8 +6,9 @@ use super::codec::{Reader, Writer};
 use super::failure::Failure;
 use super::logging::Logger;
 use super::machine::MachineState;
-use super::types::fmi2OK;
+use super::types::{fmi2OK, fmi2Warning};
 use super::values::{Value, Variable};
+use std::cell::Cell;
 use std::fmt::Debug;
 use std::path::PathBuf;
 
@@ -34,12 +35,21 @@ pub struct Context<'a> {
     pub time: f64,
     pub experiment: &'a Experiment,
     pub(super) log: &'a Logger,
+    /// A warning was logged during the call: it returns fmi2Warning (when it succeeds).
+    pub(super) warned: Cell<bool>,
 }
 
 impl Context<'_> {
     /// Logs an event of the model (category `logEvents`, when enabled).
     pub fn event(&self, message: &str) {
         self.log.log(fmi2OK, Category::Events, message);
+    }
+
+    /// Logs a warning (category `logStatusWarning`, always passed on); the call then returns
+    /// fmi2Warning instead of fmi2OK.
+    pub fn warning(&self, message: &str) {
+        self.warned.set(true);
+        self.log.log(fmi2Warning, Category::Warning, message);
     }
 }
 
@@ -92,8 +102,11 @@ pub trait Model: Sized {
     /// start time. On failure the instance stays in initialization mode.
     fn initialize(&mut self, cx: &Context) -> Result<(), Failure>;
 
-    /// fmi2DoStep from `t` (the communication point) to `t + h`. [`Failure::Discard`]: the step
-    /// was not done and the model is as before it (the instance goes to `step failed`).
+    /// fmi2DoStep from `t` (the communication point) to `t + h` (the kit has checked that
+    /// `t + h > t` in floating point). [`Failure::Discard`]: the step was not done and the model
+    /// is as before it; [`Failure::DiscardAt`]: the step ended early, the model is at the time
+    /// given (the instance goes to `step failed` in both cases, fmi2LastSuccessfulTime telling
+    /// where it is).
     fn do_step(&mut self, t: f64, h: f64, cx: &Context) -> Result<(), Failure>;
 
     /// fmi2Reset: back to the start values, as after instantiation.
@@ -103,18 +116,28 @@ pub trait Model: Sized {
     /// what may be half-updated (caches). Nothing by default.
     fn after_panic(&mut self) {}
 
-    /// The model's part of an FMU state.
-    fn snapshot(&self) -> Self::Snapshot;
+    /// The model's part of an FMU state, refused when it could not be restored (for example a
+    /// non-finite value): fmi2GetFMUstate never hands out a state that fmi2SetFMUstate refuses.
+    fn snapshot(&self) -> Result<Self::Snapshot, Failure>;
 
     /// Puts the model where an FMU state was taken: `values` are the parameters and inputs it
     /// held (start values for those missing), `cx` has the state's machine state, time and
-    /// experiment. On failure nothing changes.
+    /// experiment. The model checks that they obey their rules and agree with `snapshot` (a
+    /// deserialized state may have been forged); on failure nothing changes.
     fn restore(
         &mut self,
         values: Vec<(Self::Id, Value)>,
         snapshot: &Self::Snapshot,
         cx: &Context,
     ) -> Result<(), Failure>;
+
+    /// Whether the parameters and inputs `values` of an FMU state (with its machine state,
+    /// time and experiment in `cx`) obey their rules and agree with the model's part
+    /// `snapshot`: run on every deserialized state, so that a corrupted or forged one is refused
+    /// by fmi2DeSerializeFMUstate. Nothing is checked by default.
+    fn check_state(_values: &[(Self::Id, Value)], _snapshot: &Self::Snapshot, _cx: &Context) -> Result<(), Failure> {
+        Ok(())
+    }
 
     /// Writes the model's part of a serialized FMU state (after the kit's part).
     fn write_snapshot(snapshot: &Self::Snapshot, w: &mut Writer);

@@ -4,11 +4,14 @@
 use crate::vocabulary::variables::{parameter_row, Id, Param, Value};
 use crate::vocabulary::{Inputs, ModelError, Parameters};
 
-/// Parameters and inputs as set through fmi2SetXXX (not checked: see the module `fmu`).
+/// Parameters and inputs as set through fmi2SetXXX (the parameters not checked yet: see the
+/// module `fmu`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Values {
     pub params: Parameters,
     pub aircraft_file: String,
+    /// `ground_altitude`, m: where the run ends (the FMU's, not the library's).
+    pub ground_altitude: f64,
     pub inputs: Inputs,
 }
 
@@ -19,13 +22,19 @@ impl Values {
             Some(Value::String(s)) => s,
             _ => String::new(),
         };
-        Values { params: Parameters::default(), aircraft_file: file, inputs: Inputs::default() }
+        Values {
+            params: Parameters::default(),
+            aircraft_file: file,
+            ground_altitude: parameter_row(Param::GroundAltitude).start.real(),
+            inputs: Inputs::default(),
+        }
     }
 
     /// The value of a parameter or input (None for outputs).
     pub fn get(&self, id: Id) -> Option<Value> {
         match id {
             Id::Parameter(Param::AircraftFile) => Some(Value::String(self.aircraft_file.clone())),
+            Id::Parameter(Param::GroundAltitude) => Some(Value::Real(self.ground_altitude)),
             Id::Parameter(p) => self.params.get(p),
             Id::Input(i) => Some(Value::Real(self.inputs.get(i))),
             Id::Output(_) => None,
@@ -37,7 +46,10 @@ impl Values {
         let v = crate::vocabulary::variables::by_id(id);
         match (id, value) {
             (Id::Parameter(Param::AircraftFile), Value::String(s)) => self.aircraft_file = s,
-            (Id::Parameter(p), value) if p != Param::AircraftFile => self.params.set(p, value)?,
+            (Id::Parameter(Param::GroundAltitude), Value::Real(x)) => self.ground_altitude = x,
+            (Id::Parameter(p), value) if !matches!(p, Param::AircraftFile | Param::GroundAltitude) => {
+                self.params.set(p, value)?
+            }
             (Id::Input(i), Value::Real(x)) => self.inputs.set(i, x),
             (_, value) => {
                 return Err(ModelError::WrongType { name: v.name, ty: v.ty.with_article(), given: value.ty().name() });

@@ -23,6 +23,9 @@ pub enum StepError<E> {
     /// The state or its derivative at the (accepted) point `t` is not finite; no step size
     /// can cure this.
     NonFinite { t: f64 },
+    /// The right-hand-side evaluations reached [`EmbeddedRk::evaluation_limit`] at `t` (the
+    /// bounded work of one call, set by the caller).
+    Budget { t: f64, limit: u64 },
 }
 
 impl<E: fmt::Display> fmt::Display for StepError<E> {
@@ -31,6 +34,9 @@ impl<E: fmt::Display> fmt::Display for StepError<E> {
             StepError::Model(e) => write!(f, "model error: {e}"),
             StepError::StepTooSmall { t } => write!(f, "step size below h_min at t = {t}"),
             StepError::NonFinite { t } => write!(f, "non-finite state or derivative at t = {t}"),
+            StepError::Budget { t, limit } => {
+                write!(f, "the work budget of {limit} right-hand-side evaluations was used up at t = {t}")
+            }
         }
     }
 }
@@ -136,6 +142,10 @@ pub struct EmbeddedRk {
     pub atol: f64,
     /// Largest step (default `+∞`).
     pub h_max: f64,
+    /// The value of [`RkStats::evaluations`] at which a step stops with [`StepError::Budget`]
+    /// before its next trial (default `u64::MAX`: no limit). Results are unchanged while the
+    /// limit is not reached.
+    pub evaluation_limit: u64,
 
     tableau: &'static dyn Tableau,
     n: usize,
@@ -161,6 +171,7 @@ impl EmbeddedRk {
             rtol,
             atol,
             h_max: f64::INFINITY,
+            evaluation_limit: u64::MAX,
             tableau,
             n,
             h_prop: 0.0,
@@ -404,6 +415,9 @@ impl EmbeddedRk {
     where
         F: FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
     {
+        if self.stats.evaluations >= self.evaluation_limit {
+            return Err(StepError::Budget { t, limit: self.evaluation_limit });
+        }
         let tab = self.tableau;
         let last = self.k.len() - 1;
         for i in 1..=last {
@@ -616,6 +630,38 @@ mod tests {
         let mut dp = dopri(1, 1e-8);
         let (mut t, mut y) = (0.0, [f64::NAN]);
         assert!(matches!(dp.integrate(&mut osc1, &mut t, &mut y, 1.0), Err(StepError::NonFinite { .. })));
+    }
+
+    #[test]
+    fn the_evaluation_limit_stops_a_call_and_changes_nothing_before() {
+        let mut f = |_t: f64, y: &[f64], d: &mut [f64]| -> R {
+            d[0] = -y[0];
+            Ok(())
+        };
+        // unlimited: the reference
+        let mut free = dopri(1, 1e-10);
+        let (mut t0, mut y0) = (0.0, [1.0]);
+        free.integrate(&mut f, &mut t0, &mut y0, 10.0).unwrap();
+        let needed = free.stats().evaluations;
+        // a limit above what the call needs: bitwise the same result
+        let mut dp = dopri(1, 1e-10);
+        dp.evaluation_limit = needed;
+        let (mut t, mut y) = (0.0, [1.0]);
+        dp.integrate(&mut f, &mut t, &mut y, 10.0).unwrap();
+        assert_eq!((t, y[0].to_bits()), (t0, y0[0].to_bits()));
+        // a limit below: the call stops at an accepted point before the end, naming the limit
+        let mut dp = dopri(1, 1e-10);
+        dp.evaluation_limit = needed / 2;
+        let (mut t, mut y) = (0.0, [1.0]);
+        match dp.integrate(&mut f, &mut t, &mut y, 10.0) {
+            Err(e @ StepError::Budget { limit, .. }) => {
+                assert_eq!(limit, needed / 2);
+                assert!(e.to_string().contains(&format!("budget of {limit}")));
+                assert!(t > 0.0 && t < 10.0 && dp.stats().evaluations <= needed / 2 + 6);
+                assert!((y[0] - (-t).exp()).abs() < 1e-8);
+            }
+            other => panic!("expected the budget error, got {other:?}"),
+        }
     }
 
     #[test]

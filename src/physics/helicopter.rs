@@ -130,12 +130,14 @@ impl Helicopter {
         let bs = blade_structure(a);
         let mode: FlapMode = if p.elastic_blade {
             blade::elastic_mode(&bs, omega, p.blade_frequency, blade::DEFAULT_ELEMENTS).map_err(|e| match e {
-                blade::BladeError::BelowFloor { requested, floor } => ModelError::ParameterOutOfRange {
-                    name: "blade_frequency",
-                    value: requested,
-                    min: floor * (1.0 + 1e-3),
-                    max: f64::INFINITY,
-                },
+                blade::BladeError::BelowFloor { requested, floor } => ModelError::Combination(format!(
+                    "parameters `blade_frequency` = {requested} rad/s and `rotor_speed` = {omega} rad/s: the \
+                     elastic blade's first flap frequency must be at least {min} rad/s at this rotor speed \
+                     (the floor of the clamped blade, EI -> 0, {floor:.4} rad/s = {ratio:.4} rotor_speed, plus \
+                     0.1 %); raise blade_frequency, lower rotor_speed or set elastic_blade = false",
+                    min = floor * (1.0 + 1e-3),
+                    ratio = floor / omega,
+                )),
                 other => ModelError::Blade(other.to_string()),
             })?
         } else {

@@ -21,6 +21,18 @@ use load_jacobians::LoadJacobians;
 use nalgebra::Vector3;
 use staggered::{Staggered, StepHistory, MAX_SUBSTEPS};
 
+/// A point of a run to come back to ([`Simulation::save_point`], [`Simulation::rewind`]).
+#[derive(Debug, Clone, Copy)]
+pub struct SavePoint {
+    t: f64,
+    t_requested: f64,
+    x: StateVec,
+    blade_acc: [f64; N_BLADE],
+    proposed_step: f64,
+    history: StepHistory,
+    inputs: Inputs,
+}
+
 /// A helicopter in flight: model, state, inputs and integrators.
 #[derive(Debug, Clone)]
 pub struct Simulation {
@@ -193,7 +205,22 @@ impl Simulation {
         Ok(())
     }
 
+    /// The stick positions: the trimmed positions plus the inputs' deltas, saturated at the
+    /// stops 0 % and 100 % of full travel (a delta beyond a stop moves the stick no further).
     fn sticks(&self) -> Sticks {
+        let d = self.stick_demand();
+        let stop = |x: f64| x.clamp(0.0, 100.0);
+        Sticks {
+            collective: stop(d.collective),
+            lateral: stop(d.lateral),
+            longitudinal: stop(d.longitudinal),
+            pedal: stop(d.pedal),
+        }
+    }
+
+    /// The stick positions asked for, trim plus the inputs' deltas, before the saturation at
+    /// the stops (outside [0, 100] % when an input pushes a stick beyond a stop).
+    pub fn stick_demand(&self) -> Sticks {
         let s = self.trim_sticks;
         let i = &self.inputs;
         Sticks {
@@ -241,6 +268,24 @@ impl Simulation {
                 Err(e)
             }
         }
+    }
+
+    /// [`Simulation::advance`] with at most `max_evaluations` right-hand-side evaluations of the
+    /// adaptive Runge-Kutta pair (the bounded work of one call; each of its steps carries a
+    /// bounded number of Newmark sub-steps, `MAX_SUBSTEPS`). When the budget is used up the
+    /// call fails with [`ModelError::Integration`] and the state is as before it; the result is
+    /// bitwise that of `advance` otherwise.
+    pub fn advance_within(&mut self, t_end: f64, max_evaluations: u64) -> Result<(), ModelError> {
+        self.rk.evaluation_limit = self.rk.stats().evaluations.saturating_add(max_evaluations);
+        let r = self.advance(t_end);
+        self.rk.evaluation_limit = u64::MAX;
+        r
+    }
+
+    /// The largest step of the adaptive Runge-Kutta pair, s: a step of `h` takes at least
+    /// `h / max_step` of its steps.
+    pub fn max_step(&self) -> f64 {
+        self.rk.h_max
     }
 
     /// Split the interval at the onset of the built-in shear, a discontinuity of the
@@ -376,6 +421,36 @@ impl Simulation {
         }
     }
 
+    /// What changes in [`Simulation::advance`], to come back to this point with
+    /// [`Simulation::rewind`] (plain data: no allocation; the FMU keeps the state before each
+    /// step this way).
+    pub fn save_point(&self) -> SavePoint {
+        SavePoint {
+            t: self.t,
+            t_requested: self.t_requested,
+            x: self.x,
+            blade_acc: self.blade_acc,
+            proposed_step: self.rk.proposed_step(),
+            history: self.history,
+            inputs: self.inputs,
+        }
+    }
+
+    /// Back to a [`SavePoint`] of this simulation (taken with the current parameters and trim);
+    /// continuing from it is bitwise the same as continuing when it was taken.
+    pub fn rewind(&mut self, p: &SavePoint) {
+        self.t = p.t;
+        self.t_requested = p.t_requested;
+        self.x = p.x;
+        self.blade_acc = p.blade_acc;
+        self.history = p.history;
+        self.inputs = p.inputs;
+        self.rk.set_proposed_step(p.proposed_step);
+        self.rk.invalidate();
+        self.last_eval = None;
+        self.refresh();
+    }
+
     /// Continue from a snapshot taken from an instance with the same parameters.
     pub fn restore(&mut self, s: &Snapshot) -> Result<(), ModelError> {
         if s.parameters != self.params {
@@ -466,7 +541,7 @@ impl Simulation {
 }
 
 /// Round a time to the grid of 2⁻³⁰ s (exact in f64 up to 8·10⁶ s).
-fn quantize_time(t: f64) -> f64 {
+pub(crate) fn quantize_time(t: f64) -> f64 {
     const Q: f64 = (1u64 << 30) as f64;
     (t * Q).round() / Q
 }

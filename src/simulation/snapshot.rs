@@ -1,6 +1,8 @@
 //! A snapshot of a run: everything that changes, enough to continue it exactly.
 
+use super::quantize_time;
 use crate::physics::controls::Sticks;
+use crate::physics::helicopter::{N_BLADE, N_SLOW, N_STATES};
 use crate::vocabulary::{Inputs, ModelError, Parameters};
 use serde::{Deserialize, Serialize};
 
@@ -26,6 +28,81 @@ pub struct Snapshot {
     /// Integrator 2's linearised-load defect at the end of the last step and that step's length.
     #[serde(default)]
     pub previous_defect: Option<(f64, Vec<f64>)>,
+}
+
+impl Snapshot {
+    /// Whether the snapshot can be continued from: the parameters and inputs obey their rules,
+    /// every number is finite, the vectors have the lengths of the model's state, the times are
+    /// in order (start ≤ time, `time` the grid point of `requested_time`), the trimmed sticks
+    /// inside their travel [0, 100] %, the step proposal non-negative. The error names the
+    /// first field that is not.
+    pub fn validate(&self) -> Result<(), ModelError> {
+        let bad = |m: String| Err(ModelError::State(m));
+        self.parameters.validate()?;
+        self.inputs.check()?;
+        let lengths = [
+            ("state", self.state.len(), N_STATES),
+            ("blade_acceleration", self.blade_acceleration.len(), N_BLADE),
+            ("initial_state", self.initial_state.len(), N_STATES),
+        ];
+        for (name, len, want) in lengths {
+            if len != want {
+                return bad(format!("`{name}` has {len} values, not {want}"));
+            }
+        }
+        let vectors = [
+            ("state", &self.state),
+            ("blade_acceleration", &self.blade_acceleration),
+            ("initial_state", &self.initial_state),
+        ];
+        for (name, v) in vectors {
+            if let Some((i, x)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+                return bad(format!("`{name}[{i}]` = {x} is not finite"));
+            }
+        }
+        let scalars = [
+            ("time", self.time),
+            ("requested_time", self.requested_time),
+            ("start_time", self.start_time),
+            ("proposed_step", self.proposed_step),
+        ];
+        for (name, x) in scalars {
+            if !x.is_finite() {
+                return bad(format!("`{name}` = {x} is not finite"));
+            }
+        }
+        if self.proposed_step < 0.0 {
+            return bad(format!("`proposed_step` = {} is negative", self.proposed_step));
+        }
+        if self.time != quantize_time(self.requested_time) || self.requested_time < self.start_time {
+            return bad(format!(
+                "times out of order: start {} s, time {} s, requested time {} s",
+                self.start_time, self.time, self.requested_time
+            ));
+        }
+        for (name, x) in [
+            ("collective", self.trim_sticks.collective),
+            ("lateral", self.trim_sticks.lateral),
+            ("longitudinal", self.trim_sticks.longitudinal),
+            ("pedal", self.trim_sticks.pedal),
+        ] {
+            if !(0.0..=100.0).contains(&x) {
+                return bad(format!("trimmed {name} stick {x} % is outside its travel [0, 100] %"));
+            }
+        }
+        let history = [
+            ("previous_first_stage", &self.previous_first_stage, N_SLOW),
+            ("previous_defect", &self.previous_defect, N_BLADE),
+        ];
+        for (name, h, want) in history {
+            if let Some((t, k)) = h {
+                if !t.is_finite() || k.len() != want || !k.iter().all(|x| x.is_finite()) {
+                    return bad(format!("`{name}` is not {want} finite values at a finite time"));
+                }
+            }
+        }
+        Ok(())
+    }
 }
 
 const SNAPSHOT_MAGIC: &[u8] = b"HeliElastic state\n";

@@ -1,6 +1,6 @@
 //! The library's errors: each names what it is about and the rule broken.
 
-use super::scalar_variable::Variable;
+use super::scalar_variable::{Causality, Variable};
 use std::fmt;
 
 /// Everything that can go wrong in the library, each naming what it is about.
@@ -8,6 +8,11 @@ use std::fmt;
 pub enum ModelError {
     /// A parameter outside its allowed range: name, value and the range.
     ParameterOutOfRange { name: &'static str, value: f64, min: f64, max: f64 },
+    /// An input outside its declared range: name, value and the range.
+    InputOutOfRange { name: &'static str, value: f64, min: f64, max: f64 },
+    /// A combination of parameters that breaks a rule joining them (each is inside its own
+    /// range): the message names them and the rule.
+    Combination(String),
     /// A NaN or infinite value in a parameter or input.
     NonFinite { name: &'static str, value: f64 },
     /// A value of another type than its variable's (`ty`, with its article; `given` was given).
@@ -30,6 +35,10 @@ impl fmt::Display for ModelError {
             ModelError::ParameterOutOfRange { name, value, min, max } => {
                 write!(f, "parameter `{name}` = {value} is out of range: allowed [{min}, {max}]")
             }
+            ModelError::InputOutOfRange { name, value, min, max } => {
+                write!(f, "input `{name}` = {value} is out of range: allowed [{min}, {max}]")
+            }
+            ModelError::Combination(m) => write!(f, "{m}"),
             ModelError::NonFinite { name, value } => {
                 write!(f, "variable `{name}` = {value} is not a finite number")
             }
@@ -60,7 +69,12 @@ impl ModelError {
 
     /// [`ModelError::check_number`] with the range of the variable `v` (its row of a table).
     pub fn check<I>(v: &Variable<I>, x: f64) -> Result<(), ModelError> {
-        Self::check_number(v.name, x, v.min, v.max)
+        match Self::check_number(v.name, x, v.min, v.max) {
+            Err(ModelError::ParameterOutOfRange { name, value, min, max }) if v.causality == Causality::Input => {
+                Err(ModelError::InputOutOfRange { name, value, min, max })
+            }
+            other => other,
+        }
     }
 
     /// `x` is outside the range of `v`.

@@ -127,7 +127,8 @@ impl Default for Parameters {
 }
 
 impl Parameters {
-    /// The value of the FMU parameter `p` (`None` for `aircraft_file`, which the FMU holds).
+    /// The value of the FMU parameter `p` (`None` for `aircraft_file` and `ground_altitude`,
+    /// which the FMU holds).
     pub fn get(&self, p: Param) -> Option<Value> {
         use Param::*;
         use Value::{Boolean, Integer, Real};
@@ -146,7 +147,7 @@ impl Parameters {
             WindShearZ0 => Real(self.wind_shear_z0),
             WindShearStartTime => Real(self.wind_shear_start_time),
             Integrator => Integer(self.integrator.index()),
-            AircraftFile => return None,
+            AircraftFile | GroundAltitude => return None,
             NewmarkMaxStep => Real(self.newmark_max_step),
         })
     }
@@ -216,7 +217,8 @@ mod tests {
         let p = Parameters::default();
         for v in VARIABLES {
             let Id::Parameter(q) = v.id else { continue };
-            assert_eq!(p.get(q), v.start.value().filter(|_| q != Param::AircraftFile), "{}", v.name);
+            let fmu_only = matches!(q, Param::AircraftFile | Param::GroundAltitude);
+            assert_eq!(p.get(q), v.start.value().filter(|_| !fmu_only), "{}", v.name);
         }
         assert_eq!((p.rel_tol, p.abs_tol), (REL_TOL.default, ABS_TOL.default));
         p.validate().unwrap();

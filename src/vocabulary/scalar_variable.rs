@@ -159,6 +159,29 @@ pub struct Variable<I> {
     pub min: Option<f64>,
     pub max: Option<f64>,
     pub description: &'static str,
+    /// The unit a tool shows the value in (FMI 2.0 `displayUnit`, a name of [`DISPLAY_UNITS`]
+    /// of the row's `unit`); `None`: the unit itself.
+    pub display_unit: Option<&'static str>,
+    /// The inputs (by name) an output depends on directly, within the same communication point
+    /// (its `<ModelStructure>` `dependencies`, FMI 2.0 §2.2.8): `Some(&[])` for an output with
+    /// no direct feedthrough (a state of the model); `None`: not stated (every input).
+    pub depends_on: Option<&'static [&'static str]>,
+}
+
+impl<I: Copy> Variable<I> {
+    /// The row shown in the display unit `unit` (a name of [`DISPLAY_UNITS`]).
+    pub const fn display(self, unit: &'static str) -> Self {
+        Variable { display_unit: Some(unit), ..self }
+    }
+    /// The row with the range `[min, max]`.
+    pub const fn range(self, min: f64, max: f64) -> Self {
+        Variable { min: Some(min), max: Some(max), ..self }
+    }
+    /// The output row depending directly on the inputs named `inputs` (none: no direct
+    /// feedthrough).
+    pub const fn depends(self, inputs: &'static [&'static str]) -> Self {
+        Variable { depends_on: Some(inputs), ..self }
+    }
 }
 
 /// A fixed parameter (`initial="exact"`) with its type, unit, start value and range.
@@ -187,6 +210,8 @@ pub const fn parameter<I>(
         min,
         max,
         description,
+        display_unit: None,
+        depends_on: None,
     }
 }
 
@@ -214,6 +239,8 @@ pub const fn signal<I>(
         min: None,
         max: None,
         description,
+        display_unit: None,
+        depends_on: None,
     }
 }
 
@@ -257,4 +284,30 @@ pub const UNITS: &[UnitDef] = &[
     unit("%", 0, 0, 0, 0, 0.01),
     unit("1", 0, 0, 0, 0, 1.0),
     unit("%/(rad/s)", 0, 0, 1, -1, 0.01),
+];
+
+/// A display unit of a unit (FMI 2.0 §2.2.2 `<DisplayUnit>`): shown value = `factor` × value
+/// (no offset is needed here).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DisplayUnitDef {
+    pub name: &'static str,
+    /// The unit of [`UNITS`] it shows.
+    pub unit: &'static str,
+    pub factor: f64,
+}
+
+/// One foot, m (international foot, exact).
+const FOOT_M: f64 = 0.3048;
+/// One knot, m/s (one nautical mile, 1852 m exact, per hour).
+const KNOT_MPS: f64 = 1852.0 / 3600.0;
+
+/// The display units a variable may name; a modelDescription.xml declares, under each of its
+/// units, those its variables use.
+pub const DISPLAY_UNITS: &[DisplayUnitDef] = &[
+    DisplayUnitDef { name: "deg", unit: "rad", factor: 180.0 / core::f64::consts::PI },
+    DisplayUnitDef { name: "deg/s", unit: "rad/s", factor: 180.0 / core::f64::consts::PI },
+    DisplayUnitDef { name: "rpm", unit: "rad/s", factor: 60.0 / core::f64::consts::TAU },
+    DisplayUnitDef { name: "kn", unit: "m/s", factor: 1.0 / KNOT_MPS },
+    DisplayUnitDef { name: "ft/min", unit: "m/s", factor: 60.0 / FOOT_M },
+    DisplayUnitDef { name: "ft", unit: "m", factor: 1.0 / FOOT_M },
 ];

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 /// (the table's start values) and the check of its values (each must be finite).
 macro_rules! signal_struct {
     ($(#[$attr:meta])* $Struct:ident $Enum:ident ;
-     $(($field:ident, $V:ident, $vr:literal, $name:literal, $unit:literal, $desc:expr)),* $(,)?) => {
+     $(($field:ident, $V:ident, $vr:literal, $name:literal, $unit:literal, $desc:expr $(; $($extra:tt)+)?)),* $(,)?) => {
         $(#[$attr])*
         #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
         pub struct $Struct {
@@ -44,12 +44,13 @@ macro_rules! signal_struct {
             pub fn first_non_finite(&self) -> Option<($Enum, f64)> {
                 $Enum::ALL.into_iter().map(|s| (s, self.get(s))).find(|(_, x)| !x.is_finite())
             }
-            /// Every value must be a finite number; the error names the first that is not.
+            /// Every value must be a finite number inside the range of its row (the inputs
+            /// have ranges, the outputs none); the error names the first that is not.
             pub fn check(&self) -> Result<(), ModelError> {
-                match self.first_non_finite() {
-                    Some((s, x)) => Err(ModelError::NonFinite { name: s.variable().name, value: x }),
-                    None => Ok(()),
+                for s in $Enum::ALL {
+                    ModelError::check(s.variable(), self.get(s))?;
                 }
+                Ok(())
             }
         }
 

@@ -19,7 +19,9 @@
 #![allow(dead_code)]
 
 use super::scalar_variable::{parameter, signal};
-pub use super::scalar_variable::{Causality, Initial, Start, Type, UnitDef, Value, Variability, Variable, UNITS};
+pub use super::scalar_variable::{
+    Causality, DisplayUnitDef, Initial, Start, Type, UnitDef, Value, Variability, Variable, DISPLAY_UNITS, UNITS,
+};
 use super::units::KNOT;
 
 /// A row of HeliElastic's table.
@@ -53,72 +55,102 @@ pub enum Param {
     Integrator,
     AircraftFile,
     NewmarkMaxStep,
+    GroundAltitude,
 }
 
-const STICK: &str = "added to the trimmed stick position, percent of full travel";
+/// The stops of a stick input: a delta of ±100 % moves a stick from any trimmed position to
+/// either stop; the resulting position saturates at 0 % and 100 % (a warning the first time).
+const STICK_MIN: f64 = -100.0;
+const STICK_MAX: f64 = 100.0;
+/// The bound of a wind input, m/s (97 kt): beyond the strongest winds a helicopter flies in
+/// (MIL-F-8785C's severe turbulence and microbursts stay below 30 m/s) and beyond the
+/// airspeed range of the model's aerodynamic data; a value outside is refused.
+const WIND_MAX: f64 = 50.0;
 
 /// THE inputs, one entry each: `(field of Inputs, variant of Input, value reference, name,
-/// unit, description)`, all Real, start value 0. `with_inputs!(m args...)` expands to
-/// `m! { args... ; entries }`: below into the enum [`Input`] and the rows of the table, in
-/// `signals.rs` into the struct `Inputs`.
+/// unit, description; builder calls of the row)`, all Real, start value 0. `with_inputs!(m
+/// args...)` expands to `m! { args... ; entries }`: below into the enum [`Input`] and the rows of
+/// the table, in `signals.rs` into the struct `Inputs`.
 macro_rules! with_inputs {
     ($then:ident $($args:tt)*) => {
         $then! { $($args)* ;
-            (collective_delta, CollectiveDelta, 100, "collective_delta", "%", STICK),
-            (lateral_delta, LateralDelta, 101, "lateral_delta", "%", STICK),
-            (longitudinal_delta, LongitudinalDelta, 102, "longitudinal_delta", "%", STICK),
-            (pedal_delta, PedalDelta, 103, "pedal_delta", "%", STICK),
-            (wind_north, WindNorth, 104, "wind_north", "m/s", "wind towards north (NED), added to the built-in shear"),
-            (wind_east, WindEast, 105, "wind_east", "m/s", "wind towards east (NED), added to the built-in shear"),
-            (wind_down, WindDown, 106, "wind_down", "m/s", "wind downwards (NED), added to the built-in shear"),
+            (collective_delta, CollectiveDelta, 100, "collective_delta", "%",
+                "collective stick, added to the trimmed position, percent of full travel; positive up (more pitch on every main-rotor blade); the position saturates at 0 % (full down) and 100 % (full up)";
+                .range(STICK_MIN, STICK_MAX)),
+            (lateral_delta, LateralDelta, 101, "lateral_delta", "%",
+                "lateral cyclic stick, added to the trimmed position, percent of full travel; positive right (rolls right); the position saturates at 0 % (full left) and 100 % (full right)";
+                .range(STICK_MIN, STICK_MAX)),
+            (longitudinal_delta, LongitudinalDelta, 102, "longitudinal_delta", "%",
+                "longitudinal cyclic stick, added to the trimmed position, percent of full travel; positive forward (pitches nose down); the position saturates at 0 % (full aft) and 100 % (full forward)";
+                .range(STICK_MIN, STICK_MAX)),
+            (pedal_delta, PedalDelta, 103, "pedal_delta", "%",
+                "pedals, added to the trimmed position, percent of full travel; positive right pedal (yaws nose right); the position saturates at 0 % (full left) and 100 % (full right)";
+                .range(STICK_MIN, STICK_MAX)),
+            (wind_north, WindNorth, 104, "wind_north", "m/s",
+                "wind velocity, north component (NED: positive = air moving towards north), added to the built-in shear; |value| <= 50 m/s";
+                .range(-WIND_MAX, WIND_MAX).display("kn")),
+            (wind_east, WindEast, 105, "wind_east", "m/s",
+                "wind velocity, east component (NED: positive = air moving towards east), added to the built-in shear; |value| <= 50 m/s";
+                .range(-WIND_MAX, WIND_MAX).display("kn")),
+            (wind_down, WindDown, 106, "wind_down", "m/s",
+                "wind velocity, down component (NED: positive = air moving downwards, a downdraft), added to the built-in shear; |value| <= 50 m/s";
+                .range(-WIND_MAX, WIND_MAX).display("kn")),
         }
     };
 }
 pub(crate) use with_inputs;
 
+/// Every input, by name (the direct dependencies of the rotor loads).
+const ALL_INPUTS: &[&str] =
+    &["collective_delta", "lateral_delta", "longitudinal_delta", "pedal_delta", "wind_north", "wind_east", "wind_down"];
+/// The stick inputs (the direct dependencies of the blade pitch angles, through the rigging).
+const STICK_INPUTS: &[&str] = &["collective_delta", "lateral_delta", "longitudinal_delta", "pedal_delta"];
+
 /// THE outputs, one entry each: `(field of Outputs, variant of Output, value reference, name,
-/// unit, description)`, all Real, SI units (angles rad, rates rad/s). Expanded like
+/// unit, description; builder calls of the row)`, all Real, SI units (angles rad, rates rad/s),
+/// with their display unit and the inputs each depends on directly (`.depends(..)`, checked by
+/// measurement in tests/fmi_abi.rs: the states of the model have none). Expanded like
 /// `with_inputs!`: below into the enum [`Output`] and the rows, in `signals.rs` into the
 /// struct `Outputs`.
 macro_rules! with_outputs {
     ($then:ident $($args:tt)*) => {
         $then! { $($args)* ;
-        (u, U, 200, "u", "m/s", "body-axis velocity, forward"),
-        (v, V, 201, "v", "m/s", "body-axis velocity, right"),
-        (w, W, 202, "w", "m/s", "body-axis velocity, down"),
-        (p, P, 203, "p", "rad/s", "roll rate, body axes"),
-        (q, Q, 204, "q", "rad/s", "pitch rate, body axes"),
-        (r, R, 205, "r", "rad/s", "yaw rate, body axes"),
-        (phi, Phi, 206, "phi", "rad", "roll angle (Euler)"),
-        (theta, Theta, 207, "theta", "rad", "pitch angle (Euler)"),
-        (psi, Psi, 208, "psi", "rad", "heading (Euler yaw angle)"),
-        (north, North, 209, "north", "m", "position north of the start point"),
-        (east, East, 210, "east", "m", "position east of the start point"),
-        (altitude, Altitude, 211, "altitude", "m", "altitude"),
-        (vertical_speed, VerticalSpeed, 212, "vertical_speed", "m/s", "vertical speed, up positive"),
-        (airspeed, Airspeed, 213, "airspeed", "m/s", "true airspeed"),
-        (beta0, Beta0, 214, "beta0", "rad", "main-rotor coning (flap multiblade coordinate)"),
-        (beta1c, Beta1c, 215, "beta1c", "rad", "main-rotor longitudinal flap (cosine multiblade coordinate)"),
-        (beta1s, Beta1s, 216, "beta1s", "rad", "main-rotor lateral flap (sine multiblade coordinate)"),
-        (lambda0, Lambda0, 217, "lambda0", "1", "uniform inflow ratio of the main rotor"),
-        (lambda1c, Lambda1c, 218, "lambda1c", "1", "cosine inflow ratio of the main rotor"),
-        (lambda1s, Lambda1s, 219, "lambda1s", "1", "sine inflow ratio of the main rotor"),
-        (thrust, Thrust, 220, "thrust", "N", "main-rotor thrust"),
-        (main_rotor_power, MainRotorPower, 221, "main_rotor_power", "W", "main-rotor shaft power"),
-        (rotor_x, RotorX, 222, "rotor_X", "N", "main-rotor force, body x axis"),
-        (rotor_y, RotorY, 223, "rotor_Y", "N", "main-rotor force, body y axis"),
-        (rotor_z, RotorZ, 224, "rotor_Z", "N", "main-rotor force, body z axis"),
-        (rotor_l, RotorL, 225, "rotor_L", "N.m", "main-rotor moment about the body x axis (roll)"),
-        (rotor_m, RotorM, 226, "rotor_M", "N.m", "main-rotor moment about the body y axis (pitch)"),
-        (rotor_n, RotorN, 227, "rotor_N", "N.m", "main-rotor moment about the body z axis (yaw)"),
-        (theta0_main, Theta0Main, 228, "theta0_main", "rad", "main-rotor collective pitch"),
-        (a1c, A1c, 229, "A1c", "rad", "main-rotor lateral cyclic pitch"),
-        (b1c, B1c, 230, "B1c", "rad", "main-rotor longitudinal cyclic pitch"),
-        (theta0_tail, Theta0Tail, 231, "theta0_tail", "rad", "tail-rotor collective pitch"),
-        (collective_pct, CollectivePct, 232, "collective_pct", "%", "collective stick position, percent of full travel"),
-        (lateral_pct, LateralPct, 233, "lateral_pct", "%", "lateral stick position, percent of full travel"),
-        (longitudinal_pct, LongitudinalPct, 234, "longitudinal_pct", "%", "longitudinal stick position, percent of full travel"),
-        (pedal_pct, PedalPct, 235, "pedal_pct", "%", "pedal position, percent of full travel"),
+        (u, U, 200, "u", "m/s", "body-axis velocity, forward"; .display("kn").depends(&[])),
+        (v, V, 201, "v", "m/s", "body-axis velocity, right"; .display("kn").depends(&[])),
+        (w, W, 202, "w", "m/s", "body-axis velocity, down"; .display("kn").depends(&[])),
+        (p, P, 203, "p", "rad/s", "roll rate, body axes"; .display("deg/s").depends(&[])),
+        (q, Q, 204, "q", "rad/s", "pitch rate, body axes"; .display("deg/s").depends(&[])),
+        (r, R, 205, "r", "rad/s", "yaw rate, body axes"; .display("deg/s").depends(&[])),
+        (phi, Phi, 206, "phi", "rad", "roll angle (Euler, right wing down positive), wrapped to (-pi, pi]"; .display("deg").depends(&[])),
+        (theta, Theta, 207, "theta", "rad", "pitch angle (Euler, nose up positive), in [-pi/2, pi/2]"; .display("deg").depends(&[])),
+        (psi, Psi, 208, "psi", "rad", "heading (Euler yaw angle, from north towards east), wrapped to (-pi, pi]"; .display("deg").depends(&[])),
+        (north, North, 209, "north", "m", "position north of the start point"; .depends(&[])),
+        (east, East, 210, "east", "m", "position east of the start point"; .depends(&[])),
+        (altitude, Altitude, 211, "altitude", "m", "altitude (the reference of initial_altitude and ground_altitude); reaching ground_altitude ends the run"; .display("ft").depends(&[])),
+        (vertical_speed, VerticalSpeed, 212, "vertical_speed", "m/s", "vertical speed, up positive"; .display("ft/min").depends(&[])),
+        (airspeed, Airspeed, 213, "airspeed", "m/s", "true airspeed"; .display("kn").depends(&["wind_north", "wind_east", "wind_down"])),
+        (beta0, Beta0, 214, "beta0", "rad", "main-rotor coning (flap multiblade coordinate)"; .display("deg").depends(&[])),
+        (beta1c, Beta1c, 215, "beta1c", "rad", "main-rotor longitudinal flap (cosine multiblade coordinate)"; .display("deg").depends(&[])),
+        (beta1s, Beta1s, 216, "beta1s", "rad", "main-rotor lateral flap (sine multiblade coordinate)"; .display("deg").depends(&[])),
+        (lambda0, Lambda0, 217, "lambda0", "1", "uniform inflow ratio of the main rotor"; .depends(&[])),
+        (lambda1c, Lambda1c, 218, "lambda1c", "1", "cosine inflow ratio of the main rotor"; .depends(&[])),
+        (lambda1s, Lambda1s, 219, "lambda1s", "1", "sine inflow ratio of the main rotor"; .depends(&[])),
+        (thrust, Thrust, 220, "thrust", "N", "main-rotor thrust"; .depends(ALL_INPUTS)),
+        (main_rotor_power, MainRotorPower, 221, "main_rotor_power", "W", "main-rotor shaft power"; .depends(ALL_INPUTS)),
+        (rotor_x, RotorX, 222, "rotor_X", "N", "main-rotor force, body x axis"; .depends(ALL_INPUTS)),
+        (rotor_y, RotorY, 223, "rotor_Y", "N", "main-rotor force, body y axis"; .depends(ALL_INPUTS)),
+        (rotor_z, RotorZ, 224, "rotor_Z", "N", "main-rotor force, body z axis"; .depends(ALL_INPUTS)),
+        (rotor_l, RotorL, 225, "rotor_L", "N.m", "main-rotor moment about the body x axis (roll)"; .depends(ALL_INPUTS)),
+        (rotor_m, RotorM, 226, "rotor_M", "N.m", "main-rotor moment about the body y axis (pitch)"; .depends(ALL_INPUTS)),
+        (rotor_n, RotorN, 227, "rotor_N", "N.m", "main-rotor moment about the body z axis (yaw)"; .depends(ALL_INPUTS)),
+        (theta0_main, Theta0Main, 228, "theta0_main", "rad", "main-rotor collective pitch"; .display("deg").depends(STICK_INPUTS)),
+        (a1c, A1c, 229, "A1c", "rad", "main-rotor lateral cyclic pitch"; .display("deg").depends(STICK_INPUTS)),
+        (b1c, B1c, 230, "B1c", "rad", "main-rotor longitudinal cyclic pitch"; .display("deg").depends(STICK_INPUTS)),
+        (theta0_tail, Theta0Tail, 231, "theta0_tail", "rad", "tail-rotor collective pitch"; .display("deg").depends(STICK_INPUTS)),
+        (collective_pct, CollectivePct, 232, "collective_pct", "%", "collective stick position, percent of full travel"; .depends(&["collective_delta"])),
+        (lateral_pct, LateralPct, 233, "lateral_pct", "%", "lateral stick position, percent of full travel"; .depends(&["lateral_delta"])),
+        (longitudinal_pct, LongitudinalPct, 234, "longitudinal_pct", "%", "longitudinal stick position, percent of full travel"; .depends(&["longitudinal_delta"])),
+        (pedal_pct, PedalPct, 235, "pedal_pct", "%", "pedal position, percent of full travel"; .depends(&["pedal_delta"])),
         }
     };
 }
@@ -128,7 +160,7 @@ pub(crate) use with_outputs;
 /// `Causality::$Enum`).
 macro_rules! signal_rows {
     ($Enum:ident $rows:ident ;
-     $(($field:ident, $V:ident, $vr:literal, $name:literal, $unit:literal, $desc:expr)),* $(,)?) => {
+     $(($field:ident, $V:ident, $vr:literal, $name:literal, $unit:literal, $desc:expr $(; $($extra:tt)+)?)),* $(,)?) => {
         #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
         pub enum $Enum {
             $($V),*
@@ -141,7 +173,8 @@ macro_rules! signal_rows {
                 by_id(Id::$Enum(self))
             }
         }
-        const $rows: [Var; $Enum::ALL.len()] = [$(signal(Causality::$Enum, Id::$Enum($Enum::$V), $vr, $name, $unit, $desc)),*];
+        const $rows: [Var; $Enum::ALL.len()] =
+            [$(signal(Causality::$Enum, Id::$Enum($Enum::$V), $vr, $name, $unit, $desc) $($($extra)+)?),*];
     };
 }
 
@@ -156,9 +189,9 @@ use Type::{Boolean, Integer, Real, String as Str};
 
 /// The parameters, value references 1.. (the inputs are 100.., the outputs 200..).
 #[rustfmt::skip]
-const PARAMETER_ROWS: [Var; 16] = [
+const PARAMETER_ROWS: [Var; 17] = [
     parameter(P(BladeFrequency), 1, "blade_frequency", Real, "rad/s", Start::Real(46.39), Some(28.0), Some(1000.0),
-        "first flap modal frequency of the elastic blade (rotating); the exact floor depends on the blade data and is checked at initialization"),
+        "first flap modal frequency of the elastic blade (rotating); must exceed the floor of the clamped blade at rotor_speed (about 1.04 rotor_speed; it depends on the blade data and is checked at initialization)"),
     parameter(P(ElasticBlade), 2, "elastic_blade", Boolean, "1", Start::Boolean(true), None, None,
         "true: elastic blade (clamped finite-element beam); false: articulated rigid blade"),
     parameter(P(Nr), 3, "Nr", Integer, "1", Start::Integer(10), Some(1.0), Some(200.0),
@@ -167,18 +200,18 @@ const PARAMETER_ROWS: [Var; 16] = [
         "number of azimuth stations of the main rotor"),
     parameter(P(Mass), 5, "mass", Real, "kg", Start::Real(7257.9), Some(1000.0), Some(20000.0),
         "gross mass"),
-    parameter(P(RotorSpeed), 6, "rotor_speed", Real, "rad/s", Start::Real(26.83), Some(10.0), Some(60.0),
-        "main-rotor speed, held constant"),
+    parameter(P(RotorSpeed), 6, "rotor_speed", Real, "rad/s", Start::Real(26.83), Some(20.0), Some(32.0),
+        "main-rotor speed, held constant (75 % to 119 % of the UH-60A's 26.83 rad/s; the elastic blade also needs blade_frequency above its floor, about 1.04 rotor_speed)").display("rpm"),
     parameter(P(InitialAirspeed), 7, "initial_airspeed", Real, "m/s", Start::Real(100.0 * KNOT), Some(0.0), Some(90.0),
-        "initial (trim) true airspeed"),
+        "initial (trim) true airspeed").display("kn"),
     parameter(P(InitialAltitude), 8, "initial_altitude", Real, "m", Start::Real(1600.2), Some(10.0), Some(6000.0),
-        "initial altitude, also the height above ground for the wind shear"),
+        "initial altitude, also the height above ground for the wind shear; must be above ground_altitude").display("ft"),
     parameter(P(InitialHeading), 9, "initial_heading", Real, "rad", Start::Real(0.0), Some(-TWO_PI), Some(TWO_PI),
-        "initial heading"),
+        "initial heading").display("deg"),
     parameter(P(TrimOnInit), 10, "trim_on_init", Boolean, "1", Start::Boolean(true), None, None,
         "start from the trim at the initial airspeed and altitude"),
     parameter(P(WindShearW20), 11, "wind_shear_W20", Real, "m/s", Start::Real(0.0), Some(-30.0), Some(30.0),
-        "MIL-F-8785C wind speed 20 ft above ground (0: no shear)"),
+        "MIL-F-8785C wind speed 20 ft above ground (0: no shear)").display("kn"),
     parameter(P(WindShearZ0), 12, "wind_shear_z0", Real, "m", Start::Real(0.61), Some(0.001), Some(5.0),
         "MIL-F-8785C roughness length z0"),
     parameter(P(WindShearStartTime), 13, "wind_shear_start_time", Real, "s", Start::Real(0.5), Some(0.0), None,
@@ -189,6 +222,8 @@ const PARAMETER_ROWS: [Var; 16] = [
         "aircraft data file (JSON); a relative path is resolved against the FMU's resources directory, an absolute path is used as is"),
     parameter(P(NewmarkMaxStep), 16, "newmark_max_step", Real, "s", Start::Real(0.005), Some(1e-4), Some(0.05),
         "largest Newmark step of the blade modal system"),
+    parameter(P(GroundAltitude), 17, "ground_altitude", Real, "m", Start::Real(0.0), Some(-500.0), Some(5000.0),
+        "altitude of the ground: when the altitude reaches it, fmi2DoStep ends the run at the contact time with fmi2Discard (ground contact at t, vertical speed); must be below initial_altitude").display("ft"),
 ];
 
 /// The variables, in the order of `<ModelVariables>` (the 1-based index in this slice is the
