@@ -66,6 +66,22 @@ def unzipdir():
 
 
 @pytest.fixture(scope="session")
+def models():
+    """{name: (md, unzipdir)} of dist/HeliElastic.fmu (or HELI_FMU), dist/WindShear.fmu and
+    dist/RateDamper.fmu, each extracted once."""
+    out, dirs = {}, []
+    for ident in ("HeliElastic", "WindShear", "RateDamper"):
+        path = FMU_PATH if ident == "HeliElastic" else ROOT / "dist" / f"{ident}.fmu"
+        assert path.is_file(), f"{path} is missing: run scripts/build-fmu"
+        d = extract(str(path), unzipdir=tempfile.mkdtemp(prefix=f"{ident}_"))
+        dirs.append(d)
+        out[ident] = (read_model_description(str(path)), d)
+    yield out
+    for d in dirs:
+        shutil.rmtree(d, ignore_errors=True)
+
+
+@pytest.fixture(scope="session")
 def variables(md):
     return {v.name: v for v in md.modelVariables}
 

@@ -7,13 +7,10 @@ in a co-simulation: FMPy FMU2Slave instances stepped by the small master of scri
 * libcosim (a fixed-step Jacobi master) against the Python master running the same scheme.
 """
 import pathlib
-import shutil
 import sys
-import tempfile
 
 import numpy as np
 import pytest
-from fmpy import extract, read_model_description
 from fmpy.validation import validate_fmu
 
 from conftest import KT100, FAST, ROOT, Heli
@@ -33,18 +30,9 @@ STICKS = ["lateral_delta", "longitudinal_delta", "pedal_delta"]
 
 
 @pytest.fixture(scope="module")
-def companions():
+def companions(models):
     """{"WindShear": (md, unzipdir), "RateDamper": (md, unzipdir)}."""
-    out, dirs = {}, []
-    for ident in ("WindShear", "RateDamper"):
-        path = DIST / f"{ident}.fmu"
-        assert path.is_file(), f"{path} is missing: run scripts/build-fmu"
-        d = extract(str(path), unzipdir=tempfile.mkdtemp(prefix=f"{ident}_"))
-        dirs.append(d)
-        out[ident] = (read_model_description(str(path)), d)
-    yield out
-    for d in dirs:
-        shutil.rmtree(d, ignore_errors=True)
+    return {k: v for k, v in models.items() if k != "HeliElastic"}
 
 
 @pytest.fixture

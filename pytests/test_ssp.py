@@ -15,14 +15,11 @@ Each run makes the same FMI calls with the same values as its Python master: bit
 """
 import importlib.util
 import shutil
-import sys
 import tempfile
 import zipfile
 
 import numpy as np
 import pytest
-from fmpy import extract, read_model_description
-
 from conftest import ROOT, Heli
 
 DIST = ROOT / "dist"
@@ -33,20 +30,6 @@ spec = importlib.util.spec_from_file_location("build_ssp", ROOT / "scripts" / "b
 build_ssp = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(build_ssp)
 SYSTEMS = build_ssp.SYSTEMS
-
-
-@pytest.fixture(scope="module")
-def models():
-    """{fmu name: (md, unzipdir)} of the three FMUs."""
-    out, dirs = {}, []
-    for ident in ("HeliElastic", "WindShear", "RateDamper"):
-        path = DIST / f"{ident}.fmu"
-        d = extract(str(path), unzipdir=tempfile.mkdtemp(prefix=f"{ident}_ssp_"))
-        dirs.append(d)
-        out[ident] = (read_model_description(str(path)), d)
-    yield out
-    for d in dirs:
-        shutil.rmtree(d, ignore_errors=True)
 
 
 def python_master(models, system, times, initial_transfer, observe_after_transfer=False):

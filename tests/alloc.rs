@@ -166,3 +166,29 @@ fn do_step_and_get_real_do_not_allocate_and_an_instance_is_small() {
         assert!(n < 16 * 1024, "serialized FMU state is {n} bytes, not below 16 KiB");
     }
 }
+
+#[test]
+fn free_instance_frees_the_fmu_states_the_importer_left() {
+    // 1000 states of about 1 KiB of heap each, never freed by fmi2FreeFMUstate: fmi2FreeInstance
+    // frees them, so that the instance's whole life leaves (almost) nothing live on the heap
+    let args = InstantiateArgs::new("states");
+    let p = params(0);
+    let ((), c) = counted(|| {
+        let mut f = Fmu::instantiate(&args);
+        f.initialize(&p);
+        f.step(H);
+        for _ in 0..1000 {
+            let mut s: helielastic::fmi::types::fmi2FMUstate = std::ptr::null_mut();
+            let st = unsafe { helielastic::fmu::exports::fmi2GetFMUstate(f.c, &mut s) };
+            assert_eq!(st, helielastic::fmi::types::fmi2OK);
+        }
+        drop(f);
+    });
+    let live = c.bytes_allocated as i64 - c.bytes_freed as i64;
+    println!(
+        "1000 FMU states left to fmi2FreeInstance: peak {:.1} KiB live, {live} bytes live after",
+        c.peak_live as f64 / 1024.0
+    );
+    assert!(c.peak_live > 1000 * 512, "the states were not made: peak {} bytes", c.peak_live);
+    assert!(live.abs() < 16 * 1024, "{live} bytes still live after fmi2FreeInstance");
+}

@@ -322,7 +322,7 @@ impl Fmu {
 
 #[test]
 fn out_of_range_parameters_are_refused_at_exit_initialization_mode() {
-    for (name, value, range) in [("Nr", 0, "[1, 200]"), ("Nw", 3, "[4, 720]")] {
+    for (name, value, range) in [("Nr", 0, "[2, 200]"), ("Nw", 3, "[4, 720]")] {
         let f = Fmu::new("range");
         assert_eq!(f.set_integer(vr(name), value), fmi2OK);
         assert_eq!(f.setup(0.0), fmi2OK);
@@ -337,7 +337,7 @@ fn out_of_range_parameters_are_refused_at_exit_initialization_mode() {
     assert_eq!(f.setup(0.0), fmi2OK);
     assert_eq!(f.enter(), fmi2OK);
     assert_eq!(f.exit(), fmi2Error);
-    f.assert_logged("logStatusError", &["`mass`", "[1000, 20000]"]);
+    f.assert_logged("logStatusError", &["`mass`", "[4000, 10000]"]);
     // an output request in initialization mode reports the same error
     assert_eq!(f.get_reals(&[vr("u")]).0, fmi2Error);
     // `integrator` must name a scheme: refused when set, the start value kept
@@ -382,7 +382,7 @@ fn refusals_log_status_category_and_the_whole_text_with_the_function_name_once()
     assert_eq!(f.enter(), fmi2OK);
     assert_eq!(
         refusal(&f, |f| f.exit()),
-        error("fmi2ExitInitializationMode: parameter `Nr` = 0 is out of range: allowed [1, 200]")
+        error("fmi2ExitInitializationMode: parameter `Nr` = 0 is out of range: allowed [2, 200]")
     );
     assert_eq!(f.set_integer(vr("Nr"), 10), fmi2OK);
     assert_eq!(f.exit(), fmi2OK, "{}", f.log_text());

@@ -320,7 +320,7 @@ fn euler_angles_stay_in_their_principal_ranges_over_a_departure() {
     }
     assert_eq!(f.set_boolean(vr("elastic_blade"), false), fmi2OK);
     assert_eq!(f.set_boolean(vr("trim_on_init"), false), fmi2OK);
-    assert_eq!(f.set_real(vr("initial_altitude"), 6000.0), fmi2OK);
+    assert_eq!(f.set_real(vr("initial_altitude"), 5000.0), fmi2OK);
     f.init();
     let (mut t, pi) = (0.0, std::f64::consts::PI);
     for _ in 0..300 {
@@ -375,6 +375,14 @@ fn declared_ranges_agree_with_initialization() {
     assert_eq!(f.enter(), fmi2OK);
     assert_eq!(f.exit(), fmi2Error);
     f.assert_logged("logStatusError", &["`blade_frequency` = 28", "`rotor_speed` = 32", "at least", "floor"]);
+    // a combination of bounds the aircraft cannot trim: refused naming the parameters
+    let g = Fmu::new("joint2");
+    assert_eq!(g.set_real(vr("mass"), 10000.0), fmi2OK);
+    assert_eq!(g.set_real(vr("initial_altitude"), 5000.0), fmi2OK);
+    assert_eq!(g.setup(0.0), fmi2OK);
+    assert_eq!(g.enter(), fmi2OK);
+    assert_eq!(g.exit(), fmi2Error);
+    g.assert_logged("logStatusError", &["`mass` = 10000", "`initial_altitude` = 5000", "trim"]);
 }
 
 // ------------------------------------------------------------------ 6. sealed states
@@ -470,6 +478,17 @@ fn serialized_states_are_sealed_against_corruption_and_forgery() {
         let m = refused(&forge(&|b| b[c_at..c_at + 8].copy_from_slice(&bad.to_le_bytes())), "a forged input");
         assert!(m.contains("collective_delta") || m.contains("inputs differ"), "{bad}: {m}");
     }
+    // the snapshot's trim (in its JSON) is not the trim of its parameters
+    let key = b"\"trim_sticks\":{\"collective\":";
+    let k = good.windows(key.len()).position(|w| w == key).expect("the trim in the snapshot") + key.len();
+    // (the trim is checked against the trim of the parameters where the simulation is built,
+    // at fmi2SetFMUstate)
+    let (st, p) = f.deserialize(&forge(&|b| b[k] = if b[k] == b'4' { b'3' } else { b'4' }));
+    assert_eq!(st, fmi2OK, "{}", f.log_text());
+    f.clear_log();
+    assert_eq!(f.set_state(p), fmi2Error, "a forged trim was restored");
+    f.assert_logged("logStatusError", &["fmi2SetFMUstate", "trim"]);
+    f.free_state(p);
     refused(&forge(&|b| b[24] ^= 1), "another GUID");
     let machine = t_at - 27;
     refused(&forge(&|b| b[machine] = 9), "an unknown machine state");

@@ -32,6 +32,12 @@ fn refuse<T>(message: String) -> Result<T, Failure> {
     Err(Failure::Error(message))
 }
 
+/// The context of the model where the FMU state `st` was taken (its machine state, time and
+/// experiment).
+fn state_context<'a, M: Model>(st: &'a FmuState<M>, log: &'a Logger) -> Context<'a> {
+    Context { state: st.machine, time: st.time, experiment: &st.experiment, log, warned: Cell::new(false) }
+}
+
 /// The status of a model call that succeeded: fmi2Warning when it logged a warning.
 fn status_of(cx: &Context) -> fmi2Status {
     if cx.warned.get() {
@@ -424,13 +430,7 @@ impl<M: Model> Instance<M> {
                 self.model_id().0
             ));
         }
-        let cx = Context {
-            state: st.machine,
-            time: st.time,
-            experiment: &st.experiment,
-            log: &self.log,
-            warned: Cell::new(false),
-        };
+        let cx = state_context(st, &self.log);
         self.model.restore(st.values.clone(), &st.snapshot, &cx)?;
         self.state = st.machine;
         self.experiment = st.experiment;
@@ -450,13 +450,7 @@ impl<M: Model> Instance<M> {
         self.require_state_functions()?;
         let st: FmuState<M> =
             FmuState::from_bytes(bytes, self.index, self.model_id().1, self.table()).map_err(Failure::Error)?;
-        let cx = Context {
-            state: st.machine,
-            time: st.time,
-            experiment: &st.experiment,
-            log: &self.log,
-            warned: Cell::new(false),
-        };
+        let cx = state_context(&st, &self.log);
         M::check_state(&st.values, &st.snapshot, &cx)?;
         Ok(st)
     }

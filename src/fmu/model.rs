@@ -116,6 +116,15 @@ fn check_trim(sim: &Simulation, params: &Parameters) -> Result<(), ModelError> {
     let sticks =
         [("collective", t.collective), ("lateral", t.lateral), ("longitudinal", t.longitudinal), ("pedal", t.pedal)];
     let Some((stick, x)) = sticks.into_iter().find(|(_, x)| !(0.0..=100.0).contains(x)) else { return Ok(()) };
+    Err(ModelError::Combination(format!(
+        "the trim needs the {stick} stick at {x:.2} %, beyond its travel [0, 100] %: the flight condition set by the \
+         parameters {} is outside what the aircraft can trim",
+        changed_parameters(params)
+    )))
+}
+
+/// The parameters away from their start values, `name = value` (what sets a flight condition).
+fn changed_parameters(params: &Parameters) -> String {
     let start = Parameters::default();
     let changed: Vec<String> = VARIABLES
         .iter()
@@ -126,11 +135,11 @@ fn check_trim(sim: &Simulation, params: &Parameters) -> Result<(), ModelError> {
             _ => None,
         })
         .collect();
-    Err(ModelError::Combination(format!(
-        "the trim needs the {stick} stick at {x:.2} %, beyond its travel [0, 100] %: the flight condition set by the \
-         parameters {} is outside what the aircraft can trim",
-        if changed.is_empty() { "at their start values".to_string() } else { changed.join(", ") }
-    )))
+    if changed.is_empty() {
+        "at their start values".to_string()
+    } else {
+        changed.join(", ")
+    }
 }
 
 /// A value as a message shows it.
@@ -185,7 +194,14 @@ impl HeliElastic {
         check_ground(&self.values, &params)?;
         let aircraft = self.load_aircraft(&self.values.aircraft_file)?;
         let start_time = cx.experiment.start_time;
-        let mut sim = Simulation::new(params.clone(), &aircraft, start_time)?;
+        let mut sim = Simulation::new(params.clone(), &aircraft, start_time).map_err(|e| match e {
+            // each parameter is inside its range, their combination does not trim: name them
+            ModelError::Trim(m) => ModelError::Combination(format!(
+                "trim of the flight condition set by the parameters {}: {m}",
+                changed_parameters(&params)
+            )),
+            other => other,
+        })?;
         check_trim(&sim, &params)?;
         sim.set_inputs(self.values.inputs)?;
         cx.event(&format!("simulation built at t = {}", sim.time()));
@@ -497,11 +513,34 @@ impl Model for HeliElastic {
                     aircraft_file: values.aircraft_file.clone(),
                     start_time: cx.experiment.start_time,
                 };
-                match self.sim.as_mut() {
-                    Some(sim) if self.sim_key.as_ref() == Some(&key) => sim.restore(snap)?,
+                // the snapshot's trim (sticks and initial state) must be the trim of its
+                // parameters: the simulation built from them (trimmed again in a fresh instance)
+                // says what it is
+                let fresh = match &self.sim {
+                    Some(_) if self.sim_key.as_ref() == Some(&key) => None,
                     _ => {
                         let aircraft = self.load_aircraft(&values.aircraft_file)?;
-                        self.sim = Some(Simulation::from_snapshot(snap, &aircraft)?);
+                        Some(Simulation::new(key.params.clone(), &aircraft, key.start_time)?)
+                    }
+                };
+                let built =
+                    fresh.as_ref().or(self.sim.as_ref()).ok_or_else(|| Failure::Error("no simulation".into()))?;
+                let trim = built.snapshot();
+                if trim.trim_sticks != snap.trim_sticks || trim.initial_state != snap.initial_state {
+                    return Err(Failure::Error(
+                        "the FMU state is inconsistent: its trim (sticks, initial state) is not the trim of its parameters"
+                            .into(),
+                    ));
+                }
+                match fresh {
+                    None => {
+                        if let Some(sim) = self.sim.as_mut() {
+                            sim.restore(snap)?;
+                        }
+                    }
+                    Some(mut sim) => {
+                        sim.restore(snap)?;
+                        self.sim = Some(sim);
                         self.sim_key = Some(key);
                     }
                 }

@@ -654,8 +654,10 @@ mod tests {
         dp.evaluation_limit = needed / 2;
         let (mut t, mut y) = (0.0, [1.0]);
         match dp.integrate(&mut f, &mut t, &mut y, 10.0) {
-            Err(e @ StepError::Budget { limit, .. }) => {
+            Err(StepError::Budget { limit, t: at }) => {
                 assert_eq!(limit, needed / 2);
+                assert_eq!(at, t, "stopped at the last accepted point");
+                let e: StepError<String> = StepError::Budget { limit, t: at };
                 assert!(e.to_string().contains(&format!("budget of {limit}")));
                 assert!(t > 0.0 && t < 10.0 && dp.stats().evaluations <= needed / 2 + 6);
                 assert!((y[0] - (-t).exp()).abs() < 1e-8);

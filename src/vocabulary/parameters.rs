@@ -249,7 +249,7 @@ mod tests {
             check(Parameters { blade_frequency: 20.0, ..d() }),
             "parameter `blade_frequency` = 20 is out of range: allowed [28, 1000]"
         );
-        assert_eq!(check(Parameters { nr: 0, ..d() }), "parameter `Nr` = 0 is out of range: allowed [1, 200]");
+        assert_eq!(check(Parameters { nr: 0, ..d() }), "parameter `Nr` = 0 is out of range: allowed [2, 200]");
         assert_eq!(check(Parameters { mass: f64::NAN, ..d() }), "variable `mass` = NaN is not a finite number");
         assert_eq!(
             check(Parameters { wind_shear_start_time: -1.0, ..d() }),

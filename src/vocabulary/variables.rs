@@ -100,11 +100,11 @@ macro_rules! with_inputs {
 }
 pub(crate) use with_inputs;
 
-/// Every input, by name (the direct dependencies of the rotor loads).
+/// Every input, by name (the direct dependencies of the rotor loads). The blade pitch angles
+/// depend on the sticks of the rigging's mixing (docs/model.md §9: collective into all four,
+/// pedal into the longitudinal cyclic).
 const ALL_INPUTS: &[&str] =
     &["collective_delta", "lateral_delta", "longitudinal_delta", "pedal_delta", "wind_north", "wind_east", "wind_down"];
-/// The stick inputs (the direct dependencies of the blade pitch angles, through the rigging).
-const STICK_INPUTS: &[&str] = &["collective_delta", "lateral_delta", "longitudinal_delta", "pedal_delta"];
 
 /// THE outputs, one entry each: `(field of Outputs, variant of Output, value reference, name,
 /// unit, description; builder calls of the row)`, all Real, SI units (angles rad, rates rad/s),
@@ -143,10 +143,10 @@ macro_rules! with_outputs {
         (rotor_l, RotorL, 225, "rotor_L", "N.m", "main-rotor moment about the body x axis (roll)"; .depends(ALL_INPUTS)),
         (rotor_m, RotorM, 226, "rotor_M", "N.m", "main-rotor moment about the body y axis (pitch)"; .depends(ALL_INPUTS)),
         (rotor_n, RotorN, 227, "rotor_N", "N.m", "main-rotor moment about the body z axis (yaw)"; .depends(ALL_INPUTS)),
-        (theta0_main, Theta0Main, 228, "theta0_main", "rad", "main-rotor collective pitch"; .display("deg").depends(STICK_INPUTS)),
-        (a1c, A1c, 229, "A1c", "rad", "main-rotor lateral cyclic pitch"; .display("deg").depends(STICK_INPUTS)),
-        (b1c, B1c, 230, "B1c", "rad", "main-rotor longitudinal cyclic pitch"; .display("deg").depends(STICK_INPUTS)),
-        (theta0_tail, Theta0Tail, 231, "theta0_tail", "rad", "tail-rotor collective pitch"; .display("deg").depends(STICK_INPUTS)),
+        (theta0_main, Theta0Main, 228, "theta0_main", "rad", "main-rotor collective pitch"; .display("deg").depends(&["collective_delta"])),
+        (a1c, A1c, 229, "A1c", "rad", "main-rotor lateral cyclic pitch"; .display("deg").depends(&["collective_delta", "lateral_delta"])),
+        (b1c, B1c, 230, "B1c", "rad", "main-rotor longitudinal cyclic pitch"; .display("deg").depends(&["collective_delta", "longitudinal_delta", "pedal_delta"])),
+        (theta0_tail, Theta0Tail, 231, "theta0_tail", "rad", "tail-rotor collective pitch"; .display("deg").depends(&["collective_delta", "pedal_delta"])),
         (collective_pct, CollectivePct, 232, "collective_pct", "%", "collective stick position, percent of full travel"; .depends(&["collective_delta"])),
         (lateral_pct, LateralPct, 233, "lateral_pct", "%", "lateral stick position, percent of full travel"; .depends(&["lateral_delta"])),
         (longitudinal_pct, LongitudinalPct, 234, "longitudinal_pct", "%", "longitudinal stick position, percent of full travel"; .depends(&["longitudinal_delta"])),
@@ -194,17 +194,17 @@ const PARAMETER_ROWS: [Var; 17] = [
         "first flap modal frequency of the elastic blade (rotating); must exceed the floor of the clamped blade at rotor_speed (about 1.04 rotor_speed; it depends on the blade data and is checked at initialization)"),
     parameter(P(ElasticBlade), 2, "elastic_blade", Boolean, "1", Start::Boolean(true), None, None,
         "true: elastic blade (clamped finite-element beam); false: articulated rigid blade"),
-    parameter(P(Nr), 3, "Nr", Integer, "1", Start::Integer(10), Some(1.0), Some(200.0),
-        "number of span segments of the main rotor"),
+    parameter(P(Nr), 3, "Nr", Integer, "1", Start::Integer(10), Some(2.0), Some(200.0),
+        "number of span segments of the main rotor (one segment cannot trim)"),
     parameter(P(Nw), 4, "Nw", Integer, "1", Start::Integer(20), Some(4.0), Some(720.0),
         "number of azimuth stations of the main rotor"),
-    parameter(P(Mass), 5, "mass", Real, "kg", Start::Real(7257.9), Some(1000.0), Some(20000.0),
-        "gross mass"),
-    parameter(P(RotorSpeed), 6, "rotor_speed", Real, "rad/s", Start::Real(26.83), Some(20.0), Some(32.0),
-        "main-rotor speed, held constant (75 % to 119 % of the UH-60A's 26.83 rad/s; the elastic blade also needs blade_frequency above its floor, about 1.04 rotor_speed)").display("rpm"),
-    parameter(P(InitialAirspeed), 7, "initial_airspeed", Real, "m/s", Start::Real(100.0 * KNOT), Some(0.0), Some(90.0),
-        "initial (trim) true airspeed").display("kn"),
-    parameter(P(InitialAltitude), 8, "initial_altitude", Real, "m", Start::Real(1600.2), Some(10.0), Some(6000.0),
+    parameter(P(Mass), 5, "mass", Real, "kg", Start::Real(7257.9), Some(4000.0), Some(10000.0),
+        "gross mass (from below the UH-60A's empty mass, about 5200 kg, to its maximum gross mass, 9979 kg = 22000 lb)"),
+    parameter(P(RotorSpeed), 6, "rotor_speed", Real, "rad/s", Start::Real(26.83), Some(24.0), Some(32.0),
+        "main-rotor speed, held constant (89 % to 119 % of the UH-60A's 26.83 rad/s; the elastic blade also needs blade_frequency above its floor, about 1.04 rotor_speed)").display("rpm"),
+    parameter(P(InitialAirspeed), 7, "initial_airspeed", Real, "m/s", Start::Real(100.0 * KNOT), Some(0.0), Some(85.0),
+        "initial (trim) true airspeed (the trim converges up to 85 m/s = 165 kt at the start values)").display("kn"),
+    parameter(P(InitialAltitude), 8, "initial_altitude", Real, "m", Start::Real(1600.2), Some(10.0), Some(5000.0),
         "initial altitude, also the height above ground for the wind shear; must be above ground_altitude").display("ft"),
     parameter(P(InitialHeading), 9, "initial_heading", Real, "rad", Start::Real(0.0), Some(-TWO_PI), Some(TWO_PI),
         "initial heading").display("deg"),
