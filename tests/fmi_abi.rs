@@ -401,11 +401,17 @@ fn refusals_log_status_category_and_the_whole_text_with_the_function_name_once()
         refusal(&f, |f| unsafe { fmi2GetReal(f.c, std::ptr::null(), 1, &mut 0.0) }),
         error("fmi2GetReal: the argument `vr` is NULL")
     );
-    // a failed step: fmi2Discard under logStatusDiscard
-    assert_eq!(f.set_real(vr("wind_down"), 1e12), fmi2OK);
-    let (status, category, text) = refusal(&f, |f| f.step(0.0, H));
+    assert_eq!(
+        refusal(&f, |f| f.set_real(vr("wind_down"), 1e12)),
+        error("fmi2SetReal: input `wind_down` = 1000000000000 is out of range: allowed [-50, 50]")
+    );
+    // a step the FMU does not do: fmi2Discard under logStatusDiscard
+    let (status, category, text) = refusal(&f, |f| f.step(0.0, 1e6));
     assert_eq!((status, category.as_str()), (fmi2Discard, "logStatusDiscard"));
-    assert!(text.starts_with("fmi2DoStep: step from t = 0 to 0.01 failed and was not done: integration: "), "{text}");
+    assert!(
+        text.starts_with("fmi2DoStep: the step from t = 0 to 1000000 needs at least 10000000 internal steps"),
+        "{text}"
+    );
 }
 
 // ------------------------------------------------------------------ panic injection
@@ -525,18 +531,18 @@ fn state_taken_before_initialization_restores_the_instantiated_state() {
 
 #[test]
 fn failed_step_returns_discard_and_the_instance_recovers() {
-    // An absurd wind (1e12 m/s down) makes the state derivative non-finite in the first
-    // integration step: the library's `advance` fails and leaves the state as it was.
+    // A step beyond the work budget of one fmi2DoStep (tests/fmi_tools.rs): the model does not
+    // do it and stays as it was.
     let f = Fmu::new("discard");
     f.init();
     f.run(0.0, H, 2);
     let s = f.get_state();
     let reference = f.run(2.0 * H, H, 3);
     assert_eq!(f.set_state(s), fmi2OK, "{}", f.log_text());
-    assert_eq!(f.set_real(vr("wind_down"), 1e12), fmi2OK);
+    assert_eq!(f.set_real(vr("wind_down"), 10.0), fmi2OK);
     let before = f.outputs();
-    assert_eq!(f.step(2.0 * H, H), fmi2Discard, "{}", f.log_text());
-    f.assert_logged("logStatusDiscard", &["fmi2DoStep", "failed and was not done"]);
+    assert_eq!(f.step(2.0 * H, 1e6), fmi2Discard, "{}", f.log_text());
+    f.assert_logged("logStatusDiscard", &["fmi2DoStep", "internal steps"]);
     // the state is the one before the step, the outputs are finite
     assert!(same_bits(&[f.outputs()], &[before]));
     let mut t = -1.0;
@@ -550,8 +556,7 @@ fn failed_step_returns_discard_and_the_instance_recovers() {
     assert_eq!(f.get_real("wind_down"), 0.0);
     assert!(same_bits(&reference, &f.run(2.0 * H, H, 3)));
     // or fmi2Terminate / fmi2Reset after a discard
-    assert_eq!(f.set_real(vr("wind_down"), 1e12), fmi2OK);
-    assert_eq!(f.step(5.0 * H, H), fmi2Discard);
+    assert_eq!(f.step(5.0 * H, 1e300), fmi2Discard);
     assert_eq!(unsafe { fmi2Terminate(f.c) }, fmi2OK);
     assert_eq!(unsafe { fmi2Reset(f.c) }, fmi2OK);
     f.init();

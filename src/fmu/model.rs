@@ -57,7 +57,7 @@ fn wrap_pi(x: f64) -> f64 {
 fn principal_euler(o: &mut Outputs) {
     use std::f64::consts::{FRAC_PI_2, PI};
     let (mut phi, mut theta, mut psi) = (o.phi, wrap_pi(o.theta), o.psi);
-    if theta > FRAC_PI_2 || theta < -FRAC_PI_2 {
+    if !(-FRAC_PI_2..=FRAC_PI_2).contains(&theta) {
         theta = if theta > 0.0 { PI - theta } else { -PI - theta };
         phi += PI;
         psi += PI;
