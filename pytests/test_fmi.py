@@ -192,7 +192,7 @@ def test_out_of_range_parameter_is_refused(make_heli, variables, name, value):
 
 def test_blade_frequency_below_its_floor_is_refused_naming_the_floor(make_heli):
     # at 30 rad/s the elastic blade's first frequency cannot go below ~1.038/rev = 31.1 rad/s
-    # (EI -> 0): 29 rad/s is inside the declared range (min 28) but below the floor
+    # (EI -> 0): 29 rad/s is inside the declared range (min 28.1) but below the floor
     heli = make_heli()
     err = _refused_before_step(heli, {"elastic_blade": True, "rotor_speed": 30.0, "blade_frequency": 29.0, "Nr": 5, "Nw": 12})
     assert err is not None and err.status >= fmi2Error, "29 rad/s at 30 rad/s rotor speed was accepted"

@@ -369,12 +369,12 @@ fn declared_ranges_agree_with_initialization() {
     assert!(refused.is_empty(), "declared bounds refused by initialization:\n{}", refused.join("\n"));
     // a joint rule: the elastic blade's frequency above its floor at the rotor speed
     let f = Fmu::new("joint");
-    assert_eq!(f.set_real(vr("blade_frequency"), 28.0), fmi2OK);
+    assert_eq!(f.set_real(vr("blade_frequency"), 30.0), fmi2OK);
     assert_eq!(f.set_real(vr("rotor_speed"), 32.0), fmi2OK);
     assert_eq!(f.setup(0.0), fmi2OK);
     assert_eq!(f.enter(), fmi2OK);
     assert_eq!(f.exit(), fmi2Error);
-    f.assert_logged("logStatusError", &["`blade_frequency` = 28", "`rotor_speed` = 32", "at least", "floor"]);
+    f.assert_logged("logStatusError", &["`blade_frequency` = 30", "`rotor_speed` = 32", "at least", "floor"]);
     // a combination of bounds the aircraft cannot trim: refused naming the parameters
     let g = Fmu::new("joint2");
     assert_eq!(g.set_real(vr("mass"), 10000.0), fmi2OK);

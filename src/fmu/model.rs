@@ -108,21 +108,6 @@ fn err<T>(message: impl Into<String>) -> Result<T, Failure> {
     Err(Failure::Error(message.into()))
 }
 
-/// The trimmed sticks inside their travel [0, 100] %: a flight condition the aircraft cannot
-/// trim with its controls is refused, naming the parameters that set it (those away from their
-/// start values).
-fn check_trim(sim: &Simulation, params: &Parameters) -> Result<(), ModelError> {
-    let t = sim.trim_sticks();
-    let sticks =
-        [("collective", t.collective), ("lateral", t.lateral), ("longitudinal", t.longitudinal), ("pedal", t.pedal)];
-    let Some((stick, x)) = sticks.into_iter().find(|(_, x)| !(0.0..=100.0).contains(x)) else { return Ok(()) };
-    Err(ModelError::Combination(format!(
-        "the trim needs the {stick} stick at {x:.2} %, beyond its travel [0, 100] %: the flight condition set by the \
-         parameters {} is outside what the aircraft can trim",
-        changed_parameters(params)
-    )))
-}
-
 /// The parameters away from their start values, `name = value` (what sets a flight condition).
 fn changed_parameters(params: &Parameters) -> String {
     let start = Parameters::default();
@@ -202,7 +187,6 @@ impl HeliElastic {
             )),
             other => other,
         })?;
-        check_trim(&sim, &params)?;
         sim.set_inputs(self.values.inputs)?;
         cx.event(&format!("simulation built at t = {}", sim.time()));
         self.sim = Some(sim);

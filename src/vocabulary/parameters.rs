@@ -247,7 +247,7 @@ mod tests {
         let d = Parameters::default;
         assert_eq!(
             check(Parameters { blade_frequency: 20.0, ..d() }),
-            "parameter `blade_frequency` = 20 is out of range: allowed [28, 1000]"
+            "parameter `blade_frequency` = 20 is out of range: allowed [28.1, 1000]"
         );
         assert_eq!(check(Parameters { nr: 0, ..d() }), "parameter `Nr` = 0 is out of range: allowed [2, 200]");
         assert_eq!(check(Parameters { mass: f64::NAN, ..d() }), "variable `mass` = NaN is not a finite number");
@@ -260,7 +260,7 @@ mod tests {
             "parameter `rel_tol` = 1 is out of range: allowed [0.000000000001, 0.01]"
         );
         // the bounds themselves are allowed
-        Parameters { blade_frequency: 28.0, nw: 720, abs_tol: 1.0, ..d() }.validate().unwrap();
+        Parameters { blade_frequency: 28.1, nw: 720, abs_tol: 1.0, ..d() }.validate().unwrap();
     }
 
     #[test]

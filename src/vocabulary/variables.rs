@@ -75,16 +75,16 @@ macro_rules! with_inputs {
     ($then:ident $($args:tt)*) => {
         $then! { $($args)* ;
             (collective_delta, CollectiveDelta, 100, "collective_delta", "%",
-                "collective stick, added to the trimmed position, percent of full travel; positive up (more pitch on every main-rotor blade); the position saturates at 0 % (full down) and 100 % (full up)";
+                "added to the trimmed collective stick, percent of full travel; positive up (more pitch on every main-rotor blade); the position saturates at 0 % = full down and 100 % = full up";
                 .range(STICK_MIN, STICK_MAX)),
             (lateral_delta, LateralDelta, 101, "lateral_delta", "%",
-                "lateral cyclic stick, added to the trimmed position, percent of full travel; positive right (rolls right); the position saturates at 0 % (full left) and 100 % (full right)";
+                "added to the trimmed lateral stick, percent of full travel; positive right (rolls right); the position saturates at 0 % = full left and 100 % = full right";
                 .range(STICK_MIN, STICK_MAX)),
             (longitudinal_delta, LongitudinalDelta, 102, "longitudinal_delta", "%",
-                "longitudinal cyclic stick, added to the trimmed position, percent of full travel; positive forward (pitches nose down); the position saturates at 0 % (full aft) and 100 % (full forward)";
+                "added to the trimmed longitudinal stick, percent of full travel; positive forward (pitches nose down); the position saturates at 0 % = full aft and 100 % = full forward";
                 .range(STICK_MIN, STICK_MAX)),
             (pedal_delta, PedalDelta, 103, "pedal_delta", "%",
-                "pedals, added to the trimmed position, percent of full travel; positive right pedal (yaws nose right); the position saturates at 0 % (full left) and 100 % (full right)";
+                "added to the trimmed pedal position, percent of full travel; positive right pedal (yaws nose right); the position saturates at 0 % = full left pedal and 100 % = full right pedal";
                 .range(STICK_MIN, STICK_MAX)),
             (wind_north, WindNorth, 104, "wind_north", "m/s",
                 "wind velocity, north component (NED: positive = air moving towards north), added to the built-in shear; |value| <= 50 m/s";
@@ -137,20 +137,20 @@ macro_rules! with_outputs {
         (lambda1s, Lambda1s, 219, "lambda1s", "1", "sine inflow ratio of the main rotor"; .depends(&[])),
         (thrust, Thrust, 220, "thrust", "N", "main-rotor thrust"; .depends(ALL_INPUTS)),
         (main_rotor_power, MainRotorPower, 221, "main_rotor_power", "W", "main-rotor shaft power"; .depends(ALL_INPUTS)),
-        (rotor_x, RotorX, 222, "rotor_X", "N", "main-rotor force, body x axis"; .depends(ALL_INPUTS)),
-        (rotor_y, RotorY, 223, "rotor_Y", "N", "main-rotor force, body y axis"; .depends(ALL_INPUTS)),
-        (rotor_z, RotorZ, 224, "rotor_Z", "N", "main-rotor force, body z axis"; .depends(ALL_INPUTS)),
-        (rotor_l, RotorL, 225, "rotor_L", "N.m", "main-rotor moment about the body x axis (roll)"; .depends(ALL_INPUTS)),
-        (rotor_m, RotorM, 226, "rotor_M", "N.m", "main-rotor moment about the body y axis (pitch)"; .depends(ALL_INPUTS)),
-        (rotor_n, RotorN, 227, "rotor_N", "N.m", "main-rotor moment about the body z axis (yaw)"; .depends(ALL_INPUTS)),
-        (theta0_main, Theta0Main, 228, "theta0_main", "rad", "main-rotor collective pitch"; .display("deg").depends(&["collective_delta"])),
-        (a1c, A1c, 229, "A1c", "rad", "main-rotor lateral cyclic pitch"; .display("deg").depends(&["collective_delta", "lateral_delta"])),
-        (b1c, B1c, 230, "B1c", "rad", "main-rotor longitudinal cyclic pitch"; .display("deg").depends(&["collective_delta", "longitudinal_delta", "pedal_delta"])),
-        (theta0_tail, Theta0Tail, 231, "theta0_tail", "rad", "tail-rotor collective pitch"; .display("deg").depends(&["collective_delta", "pedal_delta"])),
-        (collective_pct, CollectivePct, 232, "collective_pct", "%", "collective stick position, percent of full travel"; .depends(&["collective_delta"])),
-        (lateral_pct, LateralPct, 233, "lateral_pct", "%", "lateral stick position, percent of full travel"; .depends(&["lateral_delta"])),
-        (longitudinal_pct, LongitudinalPct, 234, "longitudinal_pct", "%", "longitudinal stick position, percent of full travel"; .depends(&["longitudinal_delta"])),
-        (pedal_pct, PedalPct, 235, "pedal_pct", "%", "pedal position, percent of full travel"; .depends(&["pedal_delta"])),
+        (rotor_x, RotorX, 222, "rotor_X", "N", "main-rotor hub force on the airframe (aerodynamic, and the blades' inertia and weight), body x axis"; .depends(ALL_INPUTS)),
+        (rotor_y, RotorY, 223, "rotor_Y", "N", "main-rotor hub force on the airframe (aerodynamic, and the blades' inertia and weight), body y axis"; .depends(ALL_INPUTS)),
+        (rotor_z, RotorZ, 224, "rotor_Z", "N", "main-rotor hub force on the airframe (aerodynamic, and the blades' inertia and weight), body z axis"; .depends(ALL_INPUTS)),
+        (rotor_l, RotorL, 225, "rotor_L", "N.m", "main-rotor hub moment on the airframe about the hub, body x axis (roll)"; .depends(ALL_INPUTS)),
+        (rotor_m, RotorM, 226, "rotor_M", "N.m", "main-rotor hub moment on the airframe about the hub, body y axis (pitch)"; .depends(ALL_INPUTS)),
+        (rotor_n, RotorN, 227, "rotor_N", "N.m", "main-rotor hub moment on the airframe about the hub, body z axis (yaw)"; .depends(ALL_INPUTS)),
+        (theta0_main, Theta0Main, 228, "theta0_main", "rad", "main-rotor collective pitch (at the root of the twist table)"; .display("deg").depends(&["collective_delta"])),
+        (a1c, A1c, 229, "A1c", "rad", "main-rotor lateral cyclic pitch, the cos(psi + phase) coefficient (positive tilts the disc left)"; .display("deg").depends(&["collective_delta", "lateral_delta"])),
+        (b1c, B1c, 230, "B1c", "rad", "main-rotor longitudinal cyclic pitch, the sin(psi + phase) coefficient (negative tilts the disc forward)"; .display("deg").depends(&["collective_delta", "longitudinal_delta", "pedal_delta"])),
+        (theta0_tail, Theta0Tail, 231, "theta0_tail", "rad", "tail-rotor blade pitch at the root of its linear twist (GenHel's collective plus its 5 deg bias)"; .display("deg").depends(&["collective_delta", "pedal_delta"])),
+        (collective_pct, CollectivePct, 232, "collective_pct", "%", "collective stick position, percent of full travel (0 % = full down)"; .depends(&["collective_delta"])),
+        (lateral_pct, LateralPct, 233, "lateral_pct", "%", "lateral stick position, percent of full travel (100 % = full right)"; .depends(&["lateral_delta"])),
+        (longitudinal_pct, LongitudinalPct, 234, "longitudinal_pct", "%", "longitudinal stick position, percent of full travel (100 % = full forward)"; .depends(&["longitudinal_delta"])),
+        (pedal_pct, PedalPct, 235, "pedal_pct", "%", "pedal position, percent of full travel (100 % = full right pedal)"; .depends(&["pedal_delta"])),
         }
     };
 }
@@ -190,8 +190,8 @@ use Type::{Boolean, Integer, Real, String as Str};
 /// The parameters, value references 1.. (the inputs are 100.., the outputs 200..).
 #[rustfmt::skip]
 const PARAMETER_ROWS: [Var; 17] = [
-    parameter(P(BladeFrequency), 1, "blade_frequency", Real, "rad/s", Start::Real(46.39), Some(28.0), Some(1000.0),
-        "first flap modal frequency of the elastic blade (rotating); must exceed the floor of the clamped blade at rotor_speed (about 1.04 rotor_speed; it depends on the blade data and is checked at initialization)"),
+    parameter(P(BladeFrequency), 1, "blade_frequency", Real, "rad/s", Start::Real(46.39), Some(28.1), Some(1000.0),
+        "first flap modal frequency of the elastic blade (rotating); must exceed the floor of the clamped blade at rotor_speed (about 1.04 rotor_speed: 28.05 rad/s at 27 rad/s; it depends on the blade data and is checked at initialization, naming both)"),
     parameter(P(ElasticBlade), 2, "elastic_blade", Boolean, "1", Start::Boolean(true), None, None,
         "true: elastic blade (clamped finite-element beam); false: articulated rigid blade"),
     parameter(P(Nr), 3, "Nr", Integer, "1", Start::Integer(10), Some(2.0), Some(200.0),
@@ -200,8 +200,8 @@ const PARAMETER_ROWS: [Var; 17] = [
         "number of azimuth stations of the main rotor"),
     parameter(P(Mass), 5, "mass", Real, "kg", Start::Real(7257.9), Some(4000.0), Some(10000.0),
         "gross mass (from below the UH-60A's empty mass, about 5200 kg, to its maximum gross mass, 9979 kg = 22000 lb)"),
-    parameter(P(RotorSpeed), 6, "rotor_speed", Real, "rad/s", Start::Real(26.83), Some(24.0), Some(32.0),
-        "main-rotor speed, held constant (89 % to 119 % of the UH-60A's 26.83 rad/s; the elastic blade also needs blade_frequency above its floor, about 1.04 rotor_speed)").display("rpm"),
+    parameter(P(RotorSpeed), 6, "rotor_speed", Real, "rad/s", Start::Real(27.0), Some(24.0), Some(32.0),
+        "main-rotor speed, held constant (GenHel and TM-85890: 27.0 rad/s, 258 rpm; the paper prints 26.83, which is the UH-60A's rotor radius in feet); the elastic blade also needs blade_frequency above its floor, about 1.04 rotor_speed").display("rpm"),
     parameter(P(InitialAirspeed), 7, "initial_airspeed", Real, "m/s", Start::Real(100.0 * KNOT), Some(0.0), Some(85.0),
         "initial (trim) true airspeed (the trim converges up to 85 m/s = 165 kt at the start values)").display("kn"),
     parameter(P(InitialAltitude), 8, "initial_altitude", Real, "m", Start::Real(1600.2), Some(10.0), Some(5000.0),
