@@ -179,8 +179,9 @@ fn invariants(h: &Helicopter, a: &Aircraft, elastic: bool, x: &StateVec) -> (Vec
 fn free_flight(elastic: bool) {
     let a = vacuum_aircraft();
     // with no aerodynamics the span segments and azimuth stations only cost time: the fewest
-    // the model allows (the inertial station sums are exact for Nw ≥ 3)
-    let p = Parameters { elastic_blade: elastic, nr: 1, nw: 4, ..Parameters::default() };
+    // the model allows (Nr ≥ 2, the variable table's range; the inertial station sums are exact
+    // for Nw ≥ 3)
+    let p = Parameters { elastic_blade: elastic, nr: 2, nw: 4, ..Parameters::default() };
     let h = Helicopter::new(&p, &a).unwrap();
     assert_eq!(h.main.damping_ratio, 0.0);
     assert_eq!(h.tail.damping_ratio, 0.0);
