@@ -118,13 +118,16 @@ def last_message(heli):
     return heli.messages[-1]
 
 
-TRUNCATED = "fmi2DeSerializeFMUstate: serialized FMU state truncated while reading {} at byte "
+SHORT = "fmi2DeSerializeFMUstate: serialized FMU state of {} bytes is too short to be one"
+CORRUPTED = "fmi2DeSerializeFMUstate: serialized FMU state is corrupted: its CRC-32 is "
 
 
 @pytest.mark.parametrize("corrupt,why", [
-    (lambda blob: blob[:0], TRUNCATED.format("the magic number") + "0"),
-    (lambda blob: blob[:20], TRUNCATED.format("the GUID") + "20"),
-    (lambda blob: blob[:-8], TRUNCATED.format("the simulation") + "{}"),
+    (lambda blob: blob[:0], SHORT.format(0)),
+    (lambda blob: blob[:20], SHORT.format(20)),
+    # truncated or changed: the checksum over the whole byte string (state.rs) refuses it
+    (lambda blob: blob[:-8], CORRUPTED + "..."),
+    (lambda blob: blob[:100] + bytes([blob[100] ^ 4]) + blob[101:], CORRUPTED + "..."),
     (lambda blob: b"not a serialized state" + blob[22:],
      "fmi2DeSerializeFMUstate: not a serialized HeliElastic FMU state (bad magic number)"),
 ])
@@ -138,8 +141,8 @@ def test_corrupt_serialized_state_is_refused(make_heli, corrupt, why):
     assert e.value.status == fmi2Error
     status, category, text = last_message(heli)
     assert (status, category) == (fmi2Error, "logStatusError"), heli.messages[-1]
-    if why.endswith("{}"):  # the simulation's bytes end 8 bytes early: the offset where they start
-        assert text.startswith(why[:-2]) and text[len(why) - 2:].isdigit(), text
+    if why.endswith("..."):
+        assert text.startswith(why[:-3]) and "(a changed, missing or added byte)" in text, text
     else:
         assert text == why
 
@@ -183,7 +186,7 @@ def test_out_of_range_parameter_is_refused(make_heli, variables, name, value):
 
 def test_blade_frequency_below_its_floor_is_refused_naming_the_floor(make_heli):
     # at 30 rad/s the elastic blade's first frequency cannot go below ~1.038/rev = 31.1 rad/s
-    # (EI -> 0): 29 rad/s is inside the declared range (min 28) but below the floor
+    # (EI -> 0): 29 rad/s is inside the declared range (min 0) but below the floor
     heli = make_heli()
     err = _refused_before_step(heli, {"elastic_blade": True, "rotor_speed": 30.0, "blade_frequency": 29.0, "Nr": 5, "Nw": 12})
     assert err is not None and err.status >= fmi2Error, "29 rad/s at 30 rad/s rotor speed was accepted"
@@ -191,8 +194,10 @@ def test_blade_frequency_below_its_floor_is_refused_naming_the_floor(make_heli):
     assert (status, category) == (fmi2Error, "logStatusError"), heli.messages[-1]
     # the whole message; the floor (1.038/rev = 31.1 rad/s plus the model's 0.1 % margin) is the
     # run-dependent number in it, bounded by the EI -> 0 limit's argument above
-    m = re.fullmatch(r"fmi2ExitInitializationMode: parameter `blade_frequency` = 29 is out of range: "
-                     r"allowed \[(\d+(?:\.\d+)?), inf\]", text)
+    m = re.fullmatch(r"fmi2ExitInitializationMode: parameters `blade_frequency` = 29 rad/s and `rotor_speed` = 30 rad/s: "
+                     r"flap mode 1 of the clamped blade \(`blade_root` = 0\), the mode blade_frequency sets, reaches by "
+                     r"scaling EI only at least (\d+\.\d+) rad/s \(the floor, EI -> 0\) at this rotor speed; raise "
+                     r"blade_frequency, lower rotor_speed, or set blade_frequency = 0 for the blade's own stiffness", text)
     assert m, text
     assert 30.0 < float(m.group(1)) < 33.0, text
 

@@ -87,7 +87,13 @@ fn blade_modes_and_blade_root_out_of_range_are_refused_naming_them() {
     assert!(e.contains("`blade_modes` = 2 needs `elastic_blade` = true"), "{e}");
     // the paper's 46.39 rad/s is below what the hinged blade's first elastic mode can reach
     let e = err(Parameters { blade_root: 1, ..d() });
-    assert!(e.starts_with("parameter `blade_frequency` = 46.39 is out of range: allowed [7"), "{e}");
+    assert!(
+        e.starts_with(
+            "parameters `blade_frequency` = 46.39 rad/s and `rotor_speed` = 27 rad/s: flap mode 2 of the hinged \
+             blade (`blade_root` = 1), the mode blade_frequency sets, reaches by scaling EI only at least 7"
+        ),
+        "{e}"
+    );
 }
 
 /// The hinged blade's first mode is the rigid flap of the distribution: its `∫mφ²` and `∫mφ`

@@ -206,8 +206,9 @@ fn free_flight(label: &str, p: Parameters) {
     let elastic = p.elastic_blade;
     let a = vacuum_aircraft();
     // with no aerodynamics the span segments and azimuth stations only cost time: the fewest
-    // the model allows (the inertial station sums are exact for Nw ≥ 3)
-    let p = Parameters { nr: 1, nw: 4, ..p };
+    // the model allows (Nr ≥ 2, the variable table's range; the inertial station sums are exact
+    // for Nw ≥ 3)
+    let p = Parameters { nr: 2, nw: 4, ..p };
     let h = Helicopter::new(&p, &a).unwrap();
     assert_eq!(h.main.damping_ratio, 0.0);
     assert_eq!(h.tail.damping_ratio, 0.0);

@@ -633,15 +633,23 @@ fn trim_converges_from_the_cold_guess_up_to_70_mps() {
 #[test]
 fn blade_frequency_below_the_floor_is_refused_naming_it() {
     // At Ω = 30 rad/s the clamped blade's frequency cannot go below ≈ 1.038/rev (the EI → 0
-    // limit, blade.rs): 29 rad/s passes the parameter range (≥ 28) but not the floor.
+    // limit, blade.rs): 29 rad/s passes the parameter range (≥ 28.1) but not the floor.
     let p = Parameters { rotor_speed: 30.0, blade_frequency: 29.0, ..Parameters::default() };
     match Helicopter::new(&p, &aircraft()) {
-        Err(e @ helielastic::vocabulary::ModelError::ParameterOutOfRange { name: "blade_frequency", min, .. }) => {
+        Err(e @ helielastic::vocabulary::ModelError::Combination(_)) => {
+            // the refusal names both parameters and the combined rule (the floor at this speed);
+            // the whole message, with the floor, the run-dependent number in it, bounded
+            let msg = e.to_string();
+            let min: f64 = msg.split("at least ").nth(1).and_then(|r| r.split(' ').next()).unwrap().parse().unwrap();
             assert!(min > 30.0 && min < 33.0, "floor {min}");
-            // the whole message: the parameter, the value, the floor and no upper bound
             assert_eq!(
-                e.to_string(),
-                format!("parameter `blade_frequency` = 29 is out of range: allowed [{min}, inf]")
+                msg,
+                format!(
+                    "parameters `blade_frequency` = 29 rad/s and `rotor_speed` = 30 rad/s: flap mode 1 of the clamped \
+                     blade (`blade_root` = 0), the mode blade_frequency sets, reaches by scaling EI only at least \
+                     {min:.4} rad/s (the floor, EI -> 0) at this rotor speed; raise blade_frequency, lower \
+                     rotor_speed, or set blade_frequency = 0 for the blade's own stiffness"
+                )
             );
         }
         other => panic!("expected the floor error, got {other:?}"),

@@ -279,12 +279,21 @@ impl Helicopter {
             let root = blade_root(p, a);
             blade::flap_modes(&bs, root, omega, p.blade_frequency, p.blade_modes as usize, blade::DEFAULT_ELEMENTS)
                 .map_err(|e| match e {
-                    blade::BladeError::Unattainable { requested, min, max, .. } => ModelError::ParameterOutOfRange {
-                        name: "blade_frequency",
-                        value: requested,
-                        min,
-                        max: max.unwrap_or(f64::INFINITY),
-                    },
+                    blade::BladeError::Unattainable { mode, requested, min, max } => {
+                        // a combined rule of blade_frequency, rotor_speed and blade_root: name them all
+                        let range = match max {
+                            Some(max) => format!("from {min:.4} to {max:.4} rad/s"),
+                            None => format!("at least {min:.4} rad/s (the floor, EI -> 0)"),
+                        };
+                        let blade = if p.blade_root == 0 { "clamped" } else { "hinged" };
+                        ModelError::Combination(format!(
+                            "parameters `blade_frequency` = {requested} rad/s and `rotor_speed` = {omega} rad/s: flap \
+                             mode {mode} of the {blade} blade (`blade_root` = {root}), the mode blade_frequency sets, \
+                             reaches by scaling EI only {range} at this rotor speed; raise blade_frequency, lower \
+                             rotor_speed, or set blade_frequency = 0 for the blade's own stiffness",
+                            root = p.blade_root,
+                        ))
+                    }
                     other => ModelError::Blade(other.to_string()),
                 })?
                 .modes

@@ -133,7 +133,8 @@ impl Default for Parameters {
 }
 
 impl Parameters {
-    /// The value of the FMU parameter `p` (`None` for `aircraft_file`, which the FMU holds).
+    /// The value of the FMU parameter `p` (`None` for `aircraft_file` and `ground_altitude`,
+    /// which the FMU holds).
     pub fn get(&self, p: Param) -> Option<Value> {
         use Param::*;
         use Value::{Boolean, Integer, Real};
@@ -152,7 +153,7 @@ impl Parameters {
             WindShearZ0 => Real(self.wind_shear_z0),
             WindShearStartTime => Real(self.wind_shear_start_time),
             Integrator => Integer(self.integrator.index()),
-            AircraftFile => return None,
+            AircraftFile | GroundAltitude => return None,
             NewmarkMaxStep => Real(self.newmark_max_step),
             BladeRoot => Integer(self.blade_root),
             BladeModes => Integer(self.blade_modes),
@@ -232,7 +233,8 @@ mod tests {
         let p = Parameters::default();
         for v in VARIABLES {
             let Id::Parameter(q) = v.id else { continue };
-            assert_eq!(p.get(q), v.start.value().filter(|_| q != Param::AircraftFile), "{}", v.name);
+            let fmu_only = matches!(q, Param::AircraftFile | Param::GroundAltitude);
+            assert_eq!(p.get(q), v.start.value().filter(|_| !fmu_only), "{}", v.name);
         }
         assert_eq!((p.rel_tol, p.abs_tol), (REL_TOL.default, ABS_TOL.default));
         p.validate().unwrap();
@@ -263,7 +265,7 @@ mod tests {
             check(Parameters { blade_frequency: -1.0, ..d() }),
             "parameter `blade_frequency` = -1 is out of range: allowed [0, 1000]"
         );
-        assert_eq!(check(Parameters { nr: 0, ..d() }), "parameter `Nr` = 0 is out of range: allowed [1, 200]");
+        assert_eq!(check(Parameters { nr: 0, ..d() }), "parameter `Nr` = 0 is out of range: allowed [2, 200]");
         assert_eq!(check(Parameters { mass: f64::NAN, ..d() }), "variable `mass` = NaN is not a finite number");
         assert_eq!(
             check(Parameters { wind_shear_start_time: -1.0, ..d() }),
@@ -274,7 +276,7 @@ mod tests {
             "parameter `rel_tol` = 1 is out of range: allowed [0.000000000001, 0.01]"
         );
         // the bounds themselves are allowed
-        Parameters { blade_frequency: 28.0, nw: 720, abs_tol: 1.0, ..d() }.validate().unwrap();
+        Parameters { blade_frequency: 28.1, nw: 720, abs_tol: 1.0, ..d() }.validate().unwrap();
     }
 
     #[test]
