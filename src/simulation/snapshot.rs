@@ -2,7 +2,7 @@
 
 use super::quantize_time;
 use crate::physics::controls::Sticks;
-use crate::physics::helicopter::{N_BLADE, N_SLOW, N_STATES};
+use crate::physics::helicopter::{Layout, N_SLOW};
 use crate::vocabulary::{Inputs, ModelError, Parameters};
 use serde::{Deserialize, Serialize};
 
@@ -40,10 +40,13 @@ impl Snapshot {
         let bad = |m: String| Err(ModelError::State(m));
         self.parameters.validate()?;
         self.inputs.check()?;
+        // the layout of the parameters' blade (modes beyond the first add states, docs/model.md §3)
+        let modes = if self.parameters.elastic_blade { self.parameters.blade_modes.max(1) as usize } else { 1 };
+        let lay = Layout { modes };
         let lengths = [
-            ("state", self.state.len(), N_STATES),
-            ("blade_acceleration", self.blade_acceleration.len(), N_BLADE),
-            ("initial_state", self.initial_state.len(), N_STATES),
+            ("state", self.state.len(), lay.n_states()),
+            ("blade_acceleration", self.blade_acceleration.len(), lay.n_blade()),
+            ("initial_state", self.initial_state.len(), lay.n_states()),
         ];
         for (name, len, want) in lengths {
             if len != want {
@@ -92,7 +95,7 @@ impl Snapshot {
         }
         let history = [
             ("previous_first_stage", &self.previous_first_stage, N_SLOW),
-            ("previous_defect", &self.previous_defect, N_BLADE),
+            ("previous_defect", &self.previous_defect, lay.n_blade()),
         ];
         for (name, h, want) in history {
             if let Some((t, k)) = h {
