@@ -558,8 +558,8 @@ fn serialized_state_continues_identically_in_a_fresh_instance() {
     b.assert_logged_prefix(
         fmi2Error,
         "logStatusError",
-        "fmi2DeSerializeFMUstate: serialized FMU state truncated while reading the simulation at byte ",
-        |rest| rest.parse::<usize>().is_ok_and(|n| n < bytes.len() / 2),
+        "fmi2DeSerializeFMUstate: serialized FMU state is corrupted: its CRC-32 is 0x",
+        |rest| rest.ends_with("(a changed, missing or added byte)") && rest.contains(", the stored one 0x"),
     );
     let mut bad = bytes.clone();
     bad[0] = b'X';

@@ -210,7 +210,8 @@ fn sticks_saturate_at_the_stops_with_one_warning_and_winds_are_bounded() {
         f.assert_logged_parts(
             helielastic::fmi::types::fmi2Error,
             "logStatusError",
-            &["fmi2SetReal: input", &format!("`{name}`")],
+            // the last bad value is infinite: refused as non-finite, naming the variable
+            &["fmi2SetReal: variable", &format!("`{name}` = inf is not a finite number")],
         );
         assert_eq!(f.get_real(name), lo, "a refused value changes nothing");
         assert!(f.set_real(v.vr, 0.0) <= fmi2Warning);
@@ -381,6 +382,11 @@ fn declared_ranges_agree_with_initialization() {
                 continue; // above the initial altitude: the joint rule, checked below
             }
             let f = Fmu::new("bounds");
+            if v.name == "blade_root" && x == 1.0 {
+                // the hinged blade with the default 46.39 rad/s is the joint rule of blade_frequency,
+                // rotor_speed and blade_root (tests/blade_dynamics.rs); with its own stiffness it initializes
+                assert_eq!(f.set_real(VARIABLES.iter().find(|w| w.name == "blade_frequency").unwrap().vr, 0.0), fmi2OK);
+            }
             let st = match v.ty {
                 Type::Real => f.set_real(v.vr, x),
                 Type::Integer => f.set_integer(v.vr, x as i32),
