@@ -356,9 +356,15 @@ fn hover_derivatives_are_damping_and_the_rotor_heave_damping_is_momentum_theory(
         assert!(zw < 0.0 && mq < 0.0 && lp < 0.0 && nr < 0.0, "{label}: not all damping");
         damping.push((mq, lp));
 
-        // the main rotor's share of Zw: its body-z force per unit w
+        // the main rotor's share of Zw: its aerodynamic body-z force per unit w over the gross
+        // mass (Zw = ΣΔF_external / m). Not the hub force `main_force_body`: that also carries the
+        // blades' d'Alembert force −m_b·Δa (docs/model.md §3, §7), an internal force of the
+        // aircraft that moves with the body's acceleration, not with w (it would make the share
+        // the aerodynamic share less (m_b/m)·Zw with m_b/m = 6.4 %: −0.2567 instead of −0.2753 /s,
+        // rigid blade)
         let (ep, em) = qs_pair(&h, &t.state, &t.sticks, 2, 0.05);
-        let zw_rotor = (ep.main_force_body.z - em.main_force_body.z) / (0.1 * h.mass);
+        let aero_z = |e: &helielastic::physics::helicopter::Eval| (h.main.frame.transpose() * e.main.aero_force).z;
+        let zw_rotor = (aero_z(&ep) - aero_z(&em)) / (0.1 * h.mass);
         // its collective derivative, body held (±1 % stick; θ0 from the rigging)
         let ct_of = |dc: f64| {
             let mut x = t.state;
