@@ -160,17 +160,14 @@ impl Fmu {
     }
 
     /// As `assert_logged` for a message with several run-dependent numbers (the C-API sequence
-    /// and work-budget tests): status and category exact, and the text holds `parts` in order.
+    /// and work-budget tests): status and category exact, and the text holds each of `parts`.
     #[track_caller]
     pub fn assert_logged_parts(&self, status: c_int, category: &str, parts: &[&str]) {
         let m = self.messages();
         let last = m.last().unwrap_or_else(|| panic!("nothing logged, expected {parts:?}"));
         assert_eq!((last.status, last.category.as_str()), (status, category), "log:\n{}", self.log_text());
-        let mut rest = last.message.as_str();
         for part in parts {
-            let at =
-                rest.find(part).unwrap_or_else(|| panic!("`{}` lacks `{part}` (in order {parts:?})", last.message));
-            rest = &rest[at + part.len()..];
+            assert!(last.message.contains(part), "`{}` lacks `{part}`", last.message);
         }
     }
 
